@@ -1,0 +1,200 @@
+"""A bridge described by its vibration modes.
+
+Deflection (positive downward) is ``y(x, t) = Σ_n φ_n(x) q_n(t)``, and each
+modal coordinate obeys
+
+    q̈_n + 2 ζ_n ω_n q̇_n + ω_n² q_n = (1/M_n) Σ_l φ_n(x_l(t)) P_l(t),
+
+where the wheel loads ``P_l`` act at positions ``x_l`` on the span
+``0 ≤ x ≤ L``; a wheel off the span contributes nothing. The mode shapes may
+come from a formula (the simply-supported beam) or from a table of samples
+(finite elements, a modal test).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .convolution import FilterBank, exponential_kernels
+from .validation import check_integer, check_number
+
+ShapeFunction = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBridge:
+    """A modal model of a bridge span.
+
+    Attributes
+    ----------
+    span : float
+        Length L (m).
+    frequencies : ndarray, shape (modes,)
+        Undamped natural circular frequencies ω_n (rad/s), positive.
+    damping : ndarray, shape (modes,)
+        Modal damping ratios ζ_n, in [0, 1).
+    modal_masses : ndarray, shape (modes,)
+        M_n = ∫ m φ_n² dx (kg), positive.
+    shape, slope : callable
+        ``shape(x)`` returns φ_n(x) with shape (modes, len(x)) for x in metres;
+        ``slope(x)`` returns dφ_n/dx (1/m). Both are zero off the span.
+    name : str
+        A label for reports.
+    """
+
+    span: float
+    frequencies: np.ndarray
+    damping: np.ndarray
+    modal_masses: np.ndarray
+    shape: ShapeFunction
+    slope: ShapeFunction
+    name: str = "modal bridge"
+
+    def __post_init__(self):
+        check_number("span", self.span, 0, low_open=True)
+        for field in ("frequencies", "damping", "modal_masses"):
+            values = np.atleast_1d(np.asarray(getattr(self, field), dtype=float))
+            object.__setattr__(self, field, values)
+        modes = len(self.frequencies)
+        if modes < 1 or len(self.damping) != modes or len(self.modal_masses) != modes:
+            raise ValueError(
+                f"frequencies, damping and modal_masses must have one value per mode; got "
+                f"{len(self.frequencies)}, {len(self.damping)} and {len(self.modal_masses)}"
+            )
+        for n in range(modes):
+            check_number(f"frequencies[{n}]", self.frequencies[n], 0, low_open=True)
+            check_number(f"damping[{n}]", self.damping[n], 0, 1, high_open=True)
+            check_number(f"modal_masses[{n}]", self.modal_masses[n], 0, low_open=True)
+
+    @property
+    def modes(self) -> int:
+        return len(self.frequencies)
+
+    @classmethod
+    def simply_supported(
+        cls, span: float, mass_per_length: float, omega_1: float, damping: float, modes: int = 3
+    ) -> ModalBridge:
+        """Euler–Bernoulli beam on simple supports.
+
+        φ_n = sin(nπx/L), M_n = mL/2 and ω_n = n² ω_1.
+
+        Parameters
+        ----------
+        span : float, L (m)
+        mass_per_length : float, m (kg/m)
+        omega_1 : float, first natural frequency (rad/s)
+        damping : float, ζ for every mode, in [0, 1)
+        modes : int, number of modes, 1 to 50
+        """
+        span = check_number("span", span, 0, low_open=True)
+        mass_per_length = check_number("mass_per_length", mass_per_length, 0, low_open=True)
+        omega_1 = check_number("omega_1", omega_1, 0, low_open=True)
+        modes = check_integer("modes", modes, 1, 50)
+        n = np.arange(1, modes + 1)
+        wavenumbers = n * np.pi / span
+
+        def on_span(x):
+            x = np.asarray(x, dtype=float)
+            return (x >= 0) & (x <= span)
+
+        def shape(x):
+            return np.where(on_span(x), np.sin(np.multiply.outer(wavenumbers, x)), 0.0)
+
+        def slope(x):
+            factor = wavenumbers.reshape(-1, *[1] * np.ndim(x))
+            return np.where(on_span(x), factor * np.cos(np.multiply.outer(wavenumbers, x)), 0.0)
+
+        return cls(
+            span=span,
+            frequencies=n**2 * omega_1,
+            damping=np.full(modes, damping, dtype=float),
+            modal_masses=np.full(modes, mass_per_length * span / 2),
+            shape=shape,
+            slope=slope,
+            name=f"simply supported, L = {span:g} m, {modes} modes",
+        )
+
+    @classmethod
+    def from_table(
+        cls,
+        span: float,
+        x: np.ndarray,
+        shapes: np.ndarray,
+        frequencies: np.ndarray,
+        damping: np.ndarray,
+        modal_masses: np.ndarray,
+        name: str = "tabulated modes",
+    ) -> ModalBridge:
+        """Mode shapes sampled at stations ``x``, interpolated by cubic splines.
+
+        Parameters
+        ----------
+        span : float, L (m)
+        x : ndarray, shape (k,), strictly increasing stations in [0, L] (m), k ≥ 2
+        shapes : ndarray, shape (modes, k), φ_n at the stations
+        frequencies, damping, modal_masses : ndarray, shape (modes,)
+            As for :class:`ModalBridge`; frequencies in rad/s, masses in kg.
+        """
+        span = check_number("span", span, 0, low_open=True)
+        x = np.asarray(x, dtype=float)
+        shapes = np.atleast_2d(np.asarray(shapes, dtype=float))
+        if x.ndim != 1 or len(x) < 2:
+            raise ValueError(f"x must hold at least 2 stations; got {x.size}")
+        if not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
+            raise ValueError("x must be finite and strictly increasing")
+        if x[0] < 0 or x[-1] > span:
+            raise ValueError(f"x must lie within the span [0, {span:g}] m; got [{x[0]:g}, {x[-1]:g}]")
+        if shapes.shape[1] != len(x):
+            raise ValueError(f"shapes must have one column per station: {len(x)}; got {shapes.shape[1]}")
+        if not np.all(np.isfinite(shapes)):
+            raise ValueError("shapes must be finite")
+        spline = CubicSpline(x, shapes, axis=1)
+        derivative = spline.derivative()
+
+        def inside(x_query):
+            x_query = np.asarray(x_query, dtype=float)
+            return (x_query >= x[0]) & (x_query <= x[-1])
+
+        def shape(x_query):
+            return np.where(inside(x_query), spline(np.clip(x_query, x[0], x[-1])), 0.0)
+
+        def slope(x_query):
+            return np.where(inside(x_query), derivative(np.clip(x_query, x[0], x[-1])), 0.0)
+
+        return cls(span, frequencies, damping, modal_masses, shape, slope, name)
+
+    def static_response(self, point: float, positions: np.ndarray, loads: np.ndarray) -> np.ndarray:
+        """Static deflection (m) at ``point`` under ``loads`` (N) at ``positions`` (m).
+
+        ``positions`` and ``loads`` have shape (wheels, k); the result has shape (k,).
+        """
+        at_point = self.shape(np.array([point]))[:, 0] / (self.modal_masses * self.frequencies**2)
+        shapes = self.shape(positions)  # (modes, wheels, k)
+        return np.einsum("n,nwk,wk->k", at_point, shapes, loads)
+
+    def modal_filter(self, dt: float, n: int) -> FilterBank:
+        """Filter from modal forces g_n (N/kg) to [q_n; q̇_n], i.e. to 2·modes outputs."""
+        omega, zeta = self.frequencies, self.damping
+        omega_d = omega * np.sqrt(1 - zeta**2)
+        poles = -zeta * omega + 1j * omega_d
+        kernel, start = exponential_kernels(poles, dt, n)
+        # h = Im(e^{λt})/ω_d is the displacement impulse response, ḣ = Im(λ e^{λt})/ω_d
+        per_mode = [
+            np.imag(kernel) / omega_d[:, None],
+            np.imag(poles[:, None] * kernel) / omega_d[:, None],
+        ]
+        per_mode_start = [
+            np.imag(start) / omega_d[:, None],
+            np.imag(poles[:, None] * start) / omega_d[:, None],
+        ]
+        modes = self.modes
+        kernels = np.zeros((2 * modes, modes, n))
+        starts = np.zeros((2 * modes, modes, n))
+        for part in range(2):
+            kernels[part * modes + np.arange(modes), np.arange(modes)] = per_mode[part]
+            starts[part * modes + np.arange(modes), np.arange(modes)] = per_mode_start[part]
+        return FilterBank(kernels, starts)

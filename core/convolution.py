@@ -1,0 +1,90 @@
+"""Causal convolution of sampled inputs with exponential impulse responses.
+
+Every linear element here (a bridge mode, a vehicle) is a sum of first-order
+modes ``e^{λt}``. Its response to an input ``g`` that starts at ``t = 0`` is
+
+    x(t) = ∫_0^t e^{λ(t-τ)} g(τ) dτ.
+
+The input is taken as piecewise linear between samples (a first-order hold),
+and each sample's hat function is integrated against ``e^{λt}`` exactly. The
+sum over samples is then a discrete convolution, evaluated with the FFT and
+zero-padded to at least ``2n - 1`` points so that it cannot wrap. Because the
+kernel is integrated exactly, a mode may ring many times per sample without
+loss; only the input's curvature between samples limits the accuracy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import fft as sp_fft
+
+_SMALL = 1e-6  # |λ dt| below which the weights use their Taylor series
+
+
+def exponential_kernels(poles: np.ndarray, dt: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """First-order-hold weights of ``e^{λt}`` for each pole.
+
+    Parameters
+    ----------
+    poles : ndarray, shape (m,), complex
+        Poles λ (1/s).
+    dt : float
+        Sample interval (s).
+    n : int
+        Number of samples, ``t_k = k dt`` for ``k = 0 .. n-1``.
+
+    Returns
+    -------
+    kernel : ndarray, shape (m, n), complex
+        ``kernel[:, k]`` weights the input sample ``k`` places before the output.
+    start : ndarray, shape (m, n), complex
+        Correction per unit of the first input sample: its hat function is cut
+        at ``t = 0`` because nothing is applied before then.
+    """
+    poles = np.asarray(poles, dtype=complex)
+    mu = poles * dt
+    small = np.abs(mu) < _SMALL
+    safe = np.where(small, 1.0, mu)
+    # ∫_0^1 e^{μv} (1 - v) dv and ∫_{-1}^{1} e^{μv} (1 - |v|) dv
+    head = np.where(small, 0.5 + mu / 6, (np.expm1(safe) - safe) / safe**2) * dt
+    body = np.where(small, 1.0 + mu**2 / 12, (2 * np.sinh(safe / 2) / safe) ** 2) * dt
+    powers = np.exp(np.outer(mu, np.arange(n)))
+    kernel = body[:, None] * powers
+    kernel[:, 0] = head
+    start = -head[:, None] * powers
+    return kernel, start
+
+
+class FilterBank:
+    """A causal multi-input, multi-output filter: ``y_o = Σ_i k_oi ∗ x_i``.
+
+    Parameters
+    ----------
+    kernels, start : ndarray, shape (outputs, inputs, n), real
+        Convolution weights and first-sample corrections, as returned (after
+        combining modes) from :func:`exponential_kernels`.
+    """
+
+    def __init__(self, kernels: np.ndarray, start: np.ndarray):
+        self.n = kernels.shape[-1]
+        self.nfft = sp_fft.next_fast_len(2 * self.n - 1, real=True)
+        self._spectra = sp_fft.rfft(kernels, self.nfft, axis=-1)
+        self._start = start
+
+    def __call__(self, inputs: np.ndarray) -> np.ndarray:
+        """Filter ``inputs`` of shape (inputs, n); return shape (outputs, n)."""
+        spectrum = sp_fft.rfft(_sharpen(inputs), self.nfft, axis=-1)
+        mixed = np.einsum("oif,if->of", self._spectra, spectrum)
+        outputs = sp_fft.irfft(mixed, self.nfft, axis=-1)[:, : self.n]
+        return outputs + np.einsum("oik,i->ok", self._start, inputs[:, 0])
+
+
+def _sharpen(samples: np.ndarray) -> np.ndarray:
+    """Pre-compensate the hold: ``g − Δ²g / 12`` at interior samples.
+
+    A linear hold scales a sinusoid of frequency ω by sinc²(ωΔt/2) ≈ 1 − (ωΔt)²/12;
+    this correction cancels that term, leaving an error of order (ωΔt)⁴.
+    """
+    sharpened = samples.copy()
+    sharpened[:, 1:-1] -= (samples[:, 2:] - 2 * samples[:, 1:-1] + samples[:, :-2]) / 12
+    return sharpened

@@ -1,0 +1,186 @@
+"""Two routes to the coupled bridge–vehicle response.
+
+* :func:`iterate` is the paper's scheme (§3.1): drive the vehicle over the
+  deflected surface, recompute the deflection under its wheels, and relax
+  towards the fixed point (plain averaging as in the paper, or Aitken's
+  dynamic relaxation).
+* :func:`solve_monolithic` integrates bridge modes and vehicle as one linear
+  time-varying ODE system with the two-stage Gauss–Legendre method (order 4).
+
+They share nothing but the problem statement, so their agreement is a check.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .crossing import Grid
+
+UPDATES = ("average", "aitken")
+_DIVERGED = 1e8  # relative residual taken as divergence
+
+
+@dataclass(frozen=True, eq=False)
+class CoupledSolution:
+    """Coupled wheel loads and deflections on a grid, with convergence information.
+
+    Attributes
+    ----------
+    loads : ndarray (wheels, n), wheel loads P(t) (N)
+    deflection : ndarray (n,), deflection at the response point (m, downward)
+    converged : bool
+    iterations : int, coupling iterations taken (0 for a direct solve)
+    residuals : tuple of float, max|Y_{j+1} − Y_j| / max|Y_{j+1}| after each iteration
+    message : str
+    """
+
+    loads: np.ndarray
+    deflection: np.ndarray
+    converged: bool
+    iterations: int
+    residuals: tuple[float, ...]
+    message: str
+
+
+def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average") -> CoupledSolution:
+    """The paper's iterative scheme on ``grid``.
+
+    Parameters
+    ----------
+    grid : Grid
+    tol : float, convergence tolerance on the relative change of the deflection under the wheels
+    max_iterations : int, cap on the number of bridge solves after the first
+    update : "average" (Y ← (Y + Ŷ)/2, the paper's) or "aitken" (dynamic relaxation)
+    """
+    initial_loads = grid.loads_on(0.0, 0.0)
+    deflection, rate, _ = grid.bridge_response(initial_loads)
+    residuals: list[float] = []
+    relaxation, previous_step = 0.5, None
+    converged, message = False, ""
+    for iteration in range(1, max_iterations + 1):
+        target, target_rate, _ = grid.bridge_response(grid.loads_on(deflection, rate))
+        step, rate_step = target - deflection, target_rate - rate
+        if update == "aitken" and previous_step is not None:
+            change = step - previous_step
+            denominator = np.vdot(change, change)
+            if denominator > 0:
+                relaxation = -relaxation * np.vdot(previous_step, change) / denominator
+        previous_step = step
+        deflection = deflection + relaxation * step
+        rate = rate + relaxation * rate_step
+        scale = np.max(np.abs(deflection))
+        residual = float(np.max(np.abs(relaxation * step)) / scale) if scale > 0 else 0.0
+        residuals.append(residual)
+        if not np.isfinite(residual) or residual > _DIVERGED:
+            message = f"diverged at iteration {iteration} (residual {residual:.3g})"
+            break
+        if residual < tol:
+            converged = True
+            message = f"converged in {iteration} iterations (residual {residual:.3g} < tol {tol:g})"
+            break
+    else:
+        message = (
+            f"did not converge in {max_iterations} iterations "
+            f"(last residual {residuals[-1]:.3g}, tol {tol:g})"
+        )
+    loads = grid.loads_on(deflection, rate)
+    _, _, at_point = grid.bridge_response(loads)
+    return CoupledSolution(loads, at_point, converged, len(residuals), tuple(residuals), message)
+
+
+# Two-stage Gauss–Legendre: nodes c, matrix a, weights ½, ½.
+_ROOT3 = np.sqrt(3.0)
+_GAUSS_NODES = np.array([0.5 - _ROOT3 / 6, 0.5 + _ROOT3 / 6])
+_GAUSS_MATRIX = np.array([[0.25, 0.25 - _ROOT3 / 6], [0.25 + _ROOT3 / 6, 0.25]])
+
+
+def _coupled_system(grid: Grid, t: np.ndarray):
+    """Matrices of ẋ = A(t) x + b(t) and of the loads P = P_st + F(t) x + f(t).
+
+    The state is x = [q_bridge, q̇_bridge, q_vehicle, q̇_vehicle].
+    """
+    crossing = grid.crossing
+    bridge, vehicle, profile, speed = crossing.bridge, crossing.vehicle, crossing.profile, crossing.speed
+    modes, dofs = bridge.modes, vehicle.mass.shape[0]
+    size = 2 * (modes + dofs)
+    positions = crossing.positions(t)
+    shapes = bridge.shape(positions).transpose(2, 1, 0)  # (T, wheels, modes)
+    shape_rates = speed * bridge.slope(positions).transpose(2, 1, 0)
+    kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]  # (wheels, 1)
+    count = len(t)
+
+    # Tyre force f = kt (u − A q_v) + ct (u̇ − A q̇_v), u = r − Φ q_b, u̇ = ṙ − Φ' q_b − Φ q̇_b.
+    load_gain = np.zeros((count, vehicle.wheels, size))
+    load_gain[:, :, :modes] = -kt * shapes - ct * shape_rates
+    load_gain[:, :, modes : 2 * modes] = -ct * shapes
+    load_gain[:, :, 2 * modes : 2 * modes + dofs] = -kt * vehicle.contact
+    load_gain[:, :, 2 * modes + dofs :] = -ct * vehicle.contact
+    load_offset = (kt * profile.height(positions) + ct * speed * profile.slope(positions)).T
+
+    m_bridge = 1 / bridge.modal_masses
+    m_vehicle = np.linalg.inv(vehicle.mass)
+    system = np.zeros((count, size, size))
+    system[:, :modes, modes : 2 * modes] = np.eye(modes)
+    system[:, modes : 2 * modes, :modes] = -np.diag(bridge.frequencies**2)
+    system[:, modes : 2 * modes, modes : 2 * modes] = -np.diag(2 * bridge.damping * bridge.frequencies)
+    system[:, modes : 2 * modes] += m_bridge[None, :, None] * np.einsum("twn,tws->tns", shapes, load_gain)
+    system[:, 2 * modes : 2 * modes + dofs, 2 * modes + dofs :] = np.eye(dofs)
+    system[:, 2 * modes + dofs :, 2 * modes : 2 * modes + dofs] = -m_vehicle @ vehicle.stiffness
+    system[:, 2 * modes + dofs :, 2 * modes + dofs :] = -m_vehicle @ vehicle.damping
+    system[:, 2 * modes + dofs :] += np.einsum("dw,tws->tds", m_vehicle @ vehicle.contact.T, load_gain)
+
+    forcing = np.zeros((count, size))
+    wheel_loads = vehicle.static_loads[None, :] + load_offset
+    forcing[:, modes : 2 * modes] = m_bridge * np.einsum("twn,tw->tn", shapes, wheel_loads)
+    forcing[:, 2 * modes + dofs :] = load_offset @ (m_vehicle @ vehicle.contact.T).T
+    return system, forcing, load_gain, load_offset
+
+
+def solve_monolithic(grid: Grid) -> CoupledSolution:
+    """Integrate the coupled equations on ``grid`` with the Gauss–Legendre method."""
+    crossing, t, dt = grid.crossing, grid.t, grid.dt
+    bridge, vehicle = crossing.bridge, crossing.vehicle
+    modes, dofs = bridge.modes, vehicle.mass.shape[0]
+    size = 2 * (modes + dofs)
+
+    stage_times = (t[:-1, None] + dt * _GAUSS_NODES[None, :]).ravel()
+    system, forcing, _, _ = _coupled_system(grid, stage_times)
+    system = system.reshape(-1, 2, size, size)
+    forcing = forcing.reshape(-1, 2, size)
+    steps = len(t) - 1
+    # Stage equations k_i = A_i (x + dt Σ_j a_ij k_j) + b_i, solved for all steps at once.
+    lhs = np.zeros((steps, 2 * size, 2 * size))
+    for i in range(2):
+        for j in range(2):
+            block = -dt * _GAUSS_MATRIX[i, j] * system[:, i]
+            if i == j:
+                block = block + np.eye(size)
+            lhs[:, i * size : (i + 1) * size, j * size : (j + 1) * size] = block
+    rhs = np.concatenate([system.reshape(steps, 2 * size, size), forcing.reshape(steps, 2 * size, 1)], axis=2)
+    stages = np.linalg.solve(lhs, rhs)
+    combined = 0.5 * dt * (stages[:, :size] + stages[:, size:])
+    transition = combined[:, :, :size] + np.eye(size)
+    increment = combined[:, :, size]
+
+    # Sudden rises under each tyre at its entry become velocity jumps (impulses).
+    jumps = np.zeros((steps + 1, size))
+    entry_index = np.rint(vehicle.axle_offsets / crossing.speed / dt).astype(int)
+    for wheel, index in enumerate(entry_index):
+        rise = np.zeros(vehicle.wheels)
+        rise[wheel] = crossing.profile.entry_step
+        if index <= steps:
+            jumps[index, 2 * modes + dofs :] += vehicle.entry_velocity(rise)
+
+    states = np.empty((steps + 1, size))
+    state = jumps[0].copy()
+    states[0] = state
+    for k in range(steps):
+        state = transition[k] @ state + increment[k] + jumps[k + 1]
+        states[k + 1] = state
+
+    _, _, load_gain, load_offset = _coupled_system(grid, t)
+    loads = (vehicle.static_loads[None, :] + load_offset + np.einsum("tws,ts->tw", load_gain, states)).T
+    deflection = states[:, :modes] @ grid.point_shape
+    return CoupledSolution(loads, deflection, True, 0, (), "direct solve (Gauss–Legendre, order 4)")

@@ -1,0 +1,140 @@
+"""One vehicle crossing one bridge: the physical problem and its time grid."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Protocol
+
+import numpy as np
+
+from .bridge import ModalBridge
+from .validation import check_number
+from .vehicle import LumpedVehicle
+
+# Samples per period of the fastest mode in the problem. With exactly
+# integrated kernels and the sharpened hold, this keeps the discretization
+# error below 1e-4 of max(y_st, peak |y|) (tests/test_refinement.py).
+POINTS_PER_PERIOD = 8
+MIN_SAMPLES = 200
+MAX_SAMPLES = 2**21
+
+
+class Profile(Protocol):
+    def height(self, x: np.ndarray) -> np.ndarray: ...
+    def slope(self, x: np.ndarray) -> np.ndarray: ...
+    @property
+    def entry_step(self) -> float: ...
+
+
+@dataclass(frozen=True, eq=False)
+class Crossing:
+    """A vehicle crossing a bridge at constant speed.
+
+    Time t = 0 is when the leading wheel reaches the bridge entry, x = 0.
+
+    Attributes
+    ----------
+    bridge : ModalBridge
+    vehicle : LumpedVehicle
+    profile : Profile, the road surface height (m)
+    speed : float, V (m/s), positive
+    response_point : float, where deflection is measured (m); default midspan
+    """
+
+    bridge: ModalBridge
+    vehicle: LumpedVehicle
+    profile: Profile
+    speed: float
+    response_point: float | None = None
+
+    def __post_init__(self):
+        check_number("speed", self.speed, 0, low_open=True)
+        if self.response_point is None:
+            object.__setattr__(self, "response_point", self.bridge.span / 2)
+        check_number("response_point", self.response_point, 0, self.bridge.span)
+
+    @property
+    def crossing_time(self) -> float:
+        """T_v = L / V (s): the time the leading wheel spends on the span."""
+        return self.bridge.span / self.speed
+
+    @property
+    def duration(self) -> float:
+        """Time from the leading wheel's entry to the last wheel's exit (s)."""
+        return (self.bridge.span + self.vehicle.wheelbase) / self.speed
+
+    def positions(self, t: np.ndarray) -> np.ndarray:
+        """Wheel positions x_l(t) (m), shape (wheels, len(t))."""
+        return self.speed * np.asarray(t)[None, :] - self.vehicle.axle_offsets[:, None]
+
+    @cached_property
+    def static_deflection(self) -> float:
+        """y_st (m): the largest static deflection at the response point under the static loads.
+
+        Uses the modal model itself, so the quasi-static response tends to exactly 1.
+        """
+        offsets = self.vehicle.axle_offsets
+        span = self.bridge.span
+        sweep = np.linspace(0, span + offsets.max(), 2001)
+        lead = np.concatenate([sweep, self.response_point + offsets])
+        positions = lead[None, :] - offsets[:, None]
+        loads = np.broadcast_to(self.vehicle.static_loads[:, None], positions.shape)
+        return float(np.max(np.abs(self.bridge.static_response(self.response_point, positions, loads))))
+
+    def fastest_frequency(self) -> float:
+        """The highest natural frequency of bridge or vehicle (rad/s)."""
+        return max(self.bridge.frequencies.max(), self.vehicle.natural_frequencies().max())
+
+    def default_time_step(self) -> float:
+        """A step that resolves the fastest mode with POINTS_PER_PERIOD samples."""
+        return 2 * np.pi / (self.fastest_frequency() * POINTS_PER_PERIOD)
+
+    def grid(self, time_step: float | None = None) -> Grid:
+        """Sample the crossing on a uniform grid no coarser than ``time_step`` (s)."""
+        if time_step is None:
+            time_step = self.default_time_step()
+        check_number("time_step", time_step, 0, low_open=True)
+        intervals = max(int(np.ceil(self.duration / time_step)), MIN_SAMPLES)
+        if intervals + 1 > MAX_SAMPLES:
+            raise ValueError(
+                f"the crossing needs {intervals + 1} time samples (duration {self.duration:.3g} s, "
+                f"step {time_step:.3g} s); at most {MAX_SAMPLES} are allowed: raise the speed "
+                "or use fewer modes"
+            )
+        return Grid(self, np.linspace(0.0, self.duration, intervals + 1))
+
+
+class Grid:
+    """A crossing sampled at times ``t``, with everything both solvers share."""
+
+    def __init__(self, crossing: Crossing, t: np.ndarray):
+        self.crossing = crossing
+        self.t = t
+        self.dt = t[1] - t[0]
+        bridge, vehicle, speed = crossing.bridge, crossing.vehicle, crossing.speed
+        self.positions = crossing.positions(t)
+        self.shapes = bridge.shape(self.positions)  # (modes, wheels, n)
+        self.shape_rates = speed * bridge.slope(self.positions)  # d/dt φ_n(x_l(t))
+        self.point_shape = bridge.shape(np.array([crossing.response_point]))[:, 0]
+        self.elevation = crossing.profile.height(self.positions)
+        self.elevation_rate = speed * crossing.profile.slope(self.positions)
+        self.road_loads = vehicle.load_model(self.dt, len(t))
+        self._modal_filter = bridge.modal_filter(self.dt, len(t))
+
+    def bridge_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Deflection under the wheels, its rate, and at the response point, for ``loads`` (N).
+
+        Returns arrays of shape (wheels, n), (wheels, n) and (n,), in m and m/s.
+        """
+        modes = self.crossing.bridge.modes
+        forces = np.einsum("nwk,wk->nk", self.shapes, loads) / self.crossing.bridge.modal_masses[:, None]
+        states = self._modal_filter(forces)
+        q, q_rate = states[:modes], states[modes:]
+        under = np.einsum("nwk,nk->wk", self.shapes, q)
+        under_rate = np.einsum("nwk,nk->wk", self.shape_rates, q) + np.einsum("nwk,nk->wk", self.shapes, q_rate)
+        return under, under_rate, self.point_shape @ q
+
+    def loads_on(self, deflection: np.ndarray, deflection_rate: np.ndarray) -> np.ndarray:
+        """Wheel loads (N) when the surface under each tyre is lowered by ``deflection``."""
+        return self.road_loads(self.elevation - deflection, self.elevation_rate - deflection_rate)

@@ -1,0 +1,189 @@
+"""Results of a simulation and the error of ignoring interaction (paper §5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .crossing import Crossing
+from .guideline import THRESHOLD, Guideline
+
+
+def error_measures(t: np.ndarray, error: np.ndarray) -> tuple[float, float]:
+    """max|ε| and σ_ε of ``error`` sampled at ``t`` over the whole of ``t``.
+
+    σ_ε is the standard deviation of ε(t) as a time average (trapezoidal rule),
+    so it does not depend on how finely ε is sampled.
+    """
+    duration = t[-1] - t[0]
+    mean = np.trapezoid(error, t) / duration
+    variance = np.trapezoid((error - mean) ** 2, t) / duration
+    return float(np.max(np.abs(error))), float(np.sqrt(variance))
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """A simulated crossing.
+
+    Deflections are at the response point (midspan by default), positive
+    downward and divided by y_st. Time runs from the leading wheel's entry,
+    t = 0, to the last wheel's exit; for one wheel that is the paper's window
+    0 ≤ t ≤ T_v = L/V, over which the error measures are taken.
+
+    Attributes
+    ----------
+    crossing : Crossing, the physical problem solved
+    case : Case or None, the non-dimensional case, when there is one
+    method : str, "iterative" or "monolithic"
+    t : ndarray (n,), time (s)
+    x : ndarray (n,), position of the leading wheel (m)
+    y_constant_force : ndarray (n,), response to constant moving forces (the static loads)
+    y_initial : ndarray (n,), response to the initial wheel loads P⁽⁰⁾ (vehicle on the undeflected road)
+    y_coupled : ndarray (n,), response of the coupled system
+    load_initial, load_coupled : ndarray (wheels, n), wheel loads P(t) (N)
+    static_deflection : float, y_st (m)
+    converged : bool
+    iterations : int, coupling iterations (0 for the monolithic solve)
+    residuals : tuple of float, the iteration's residual history
+    message : str, how the solve ended
+    tol : float or None, the iteration tolerance
+    guideline : Guideline or None, what the paper's guideline says of the case
+    """
+
+    crossing: Crossing
+    case: object
+    method: str
+    t: np.ndarray
+    x: np.ndarray
+    y_constant_force: np.ndarray
+    y_initial: np.ndarray
+    y_coupled: np.ndarray
+    load_initial: np.ndarray
+    load_coupled: np.ndarray
+    static_deflection: float
+    converged: bool
+    iterations: int
+    residuals: tuple[float, ...]
+    message: str
+    tol: float | None
+    guideline: Guideline | None
+
+    @property
+    def tau(self) -> np.ndarray:
+        """t / T_v."""
+        return self.t / self.crossing.crossing_time
+
+    @property
+    def error(self) -> np.ndarray:
+        """ε(t) = (y − y_in) / y_st."""
+        return self.y_coupled - self.y_initial
+
+    @property
+    def max_error(self) -> float:
+        """max|ε| as a fraction (0.05 is 5 %)."""
+        return error_measures(self.t, self.error)[0]
+
+    @property
+    def std_error(self) -> float:
+        """σ_ε as a fraction (0.05 is 5 %)."""
+        return error_measures(self.t, self.error)[1]
+
+    @property
+    def interaction_important(self) -> bool:
+        """σ_ε above the paper's 5 % threshold."""
+        return self.std_error > THRESHOLD
+
+    @property
+    def guideline_agrees(self) -> bool | None:
+        """The guideline's prediction matches the computed verdict (None without a guideline)."""
+        if self.guideline is None:
+            return None
+        return self.guideline.negligible != self.interaction_important
+
+    @property
+    def amplification_coupled(self) -> float:
+        """max y / y_st of the coupled response."""
+        return float(np.max(self.y_coupled))
+
+    @property
+    def amplification_uncoupled(self) -> float:
+        """max y_in / y_st: the response to the initial wheel loads."""
+        return float(np.max(self.y_initial))
+
+    @property
+    def amplification_constant_force(self) -> float:
+        """max y / y_st under constant moving forces."""
+        return float(np.max(self.y_constant_force))
+
+    @property
+    def lift_off(self) -> bool:
+        """A wheel load goes negative: a real tyre would leave the road."""
+        return bool(np.min(self.load_coupled) < 0 or np.min(self.load_initial) < 0)
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """Plain-language warnings about the result's validity."""
+        notes = []
+        if not self.converged:
+            notes.append(f"The coupling iteration {self.message}; the coupled results are not reliable.")
+        if self.lift_off:
+            notes.append(
+                "A wheel load goes negative: a real tyre would lift off the road. The model keeps "
+                "two-way contact, so these results are only indicative."
+            )
+        if self.guideline is not None and not self.guideline.in_studied_range:
+            notes.append("Outside the paper's studied ranges: " + "; ".join(self.guideline.outside) + ".")
+        return tuple(notes)
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """Time histories by column name: t, x, the three deflections, ε and the wheel loads (N)."""
+        columns = {
+            "t": self.t,
+            "x": self.x,
+            "y_constant_force": self.y_constant_force,
+            "y_initial": self.y_initial,
+            "y_coupled": self.y_coupled,
+            "error": self.error,
+        }
+        wheels = self.load_coupled.shape[0]
+        for wheel in range(wheels):
+            suffix = "" if wheels == 1 else f"_{wheel + 1}"
+            columns[f"P_initial{suffix}"] = self.load_initial[wheel]
+            columns[f"P_coupled{suffix}"] = self.load_coupled[wheel]
+        return columns
+
+    def summary(self) -> dict:
+        """Scalars describing the result, ready for JSON."""
+        values = {
+            "method": self.method,
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "residuals": list(self.residuals),
+            "message": self.message,
+            "tol": self.tol,
+            "std_error": self.std_error,
+            "max_error": self.max_error,
+            "threshold": THRESHOLD,
+            "interaction_important": self.interaction_important,
+            "amplification_coupled": self.amplification_coupled,
+            "amplification_uncoupled": self.amplification_uncoupled,
+            "amplification_constant_force": self.amplification_constant_force,
+            "static_deflection_m": self.static_deflection,
+            "lift_off": self.lift_off,
+            "guideline": None if self.guideline is None else {
+                "negligible": self.guideline.negligible,
+                "reason": self.guideline.reason,
+                "applies": self.guideline.applies,
+                "caveats": list(self.guideline.caveats),
+                "in_studied_range": self.guideline.in_studied_range,
+                "outside": list(self.guideline.outside),
+                "agrees": self.guideline_agrees,
+            },
+            "warnings": list(self.warnings),
+            "samples": len(self.t),
+        }
+        if self.case is not None:
+            values["inputs"] = self.case.nondimensional()
+            values["physical"] = self.case.physical()
+        return values

@@ -1,0 +1,96 @@
+"""Run a crossing: uncoupled responses, the coupled solve, and the error measures."""
+
+from __future__ import annotations
+
+from .case import Case
+from .coupling import UPDATES, iterate, solve_monolithic
+from .crossing import Crossing
+from .guideline import guideline
+from .results import Result
+from .validation import check_choice, check_integer, check_number
+
+METHODS = ("iterative", "monolithic")
+DEFAULT_TOL = 1e-4
+PAPER_TOL = 0.02
+DEFAULT_MAX_ITERATIONS = 200
+
+
+def simulate(
+    case: Case | None = None,
+    method: str = "iterative",
+    tol: float = DEFAULT_TOL,
+    *,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
+    update: str = "average",
+    time_step: float | None = None,
+) -> Result:
+    """Simulate a non-dimensional :class:`Case` (default: the paper's Fig. 4 case).
+
+    Parameters
+    ----------
+    case : Case, optional
+    method : "iterative" (the paper's scheme) or "monolithic" (one coupled ODE solve)
+    tol : float, > 0; the iteration stops when max|Y_{j+1} − Y_j| / max|Y_{j+1}| < tol.
+        The default 1e-4 is tight; 0.02 is the paper's setting.
+    max_iterations : int, 1 to 10 000; the iteration's cap
+    update : "average" (the paper's) or "aitken"
+    time_step : float, optional; the sample interval (s), by default chosen from the
+        fastest mode (see :meth:`Crossing.default_time_step`)
+    """
+    case = Case() if case is None else case
+    if not isinstance(case, Case):
+        raise ValueError(f"case = {case!r} is not a Case")
+    result = simulate_crossing(
+        case.crossing(), method, tol, max_iterations=max_iterations, update=update, time_step=time_step
+    )
+    verdict = guideline(case.alpha, case.gamma, case.kappa, case.zeta_v, case.zeta_b, case.bump)
+    return Result(**{**result.__dict__, "case": case, "guideline": verdict})
+
+
+def simulate_crossing(
+    crossing: Crossing,
+    method: str = "iterative",
+    tol: float = DEFAULT_TOL,
+    *,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
+    update: str = "average",
+    time_step: float | None = None,
+) -> Result:
+    """Simulate any :class:`Crossing` of a modal bridge by a lumped vehicle.
+
+    Parameters are as for :func:`simulate`.
+    """
+    check_choice("method", method, METHODS)
+    check_choice("update", update, UPDATES)
+    tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
+    max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
+    grid = crossing.grid(time_step)
+
+    static_loads = crossing.vehicle.static_loads[:, None] * (grid.t[None, :] * 0 + 1)
+    initial_loads = grid.loads_on(0.0, 0.0)
+    y_static = crossing.static_deflection
+    _, _, y_constant_force = grid.bridge_response(static_loads)
+    _, _, y_initial = grid.bridge_response(initial_loads)
+    if method == "iterative":
+        coupled = iterate(grid, tol, max_iterations, update)
+    else:
+        coupled = solve_monolithic(grid)
+    return Result(
+        crossing=crossing,
+        case=None,
+        method=method,
+        t=grid.t,
+        x=grid.positions[0],
+        y_constant_force=y_constant_force / y_static,
+        y_initial=y_initial / y_static,
+        y_coupled=coupled.deflection / y_static,
+        load_initial=initial_loads,
+        load_coupled=coupled.loads,
+        static_deflection=y_static,
+        converged=coupled.converged,
+        iterations=coupled.iterations,
+        residuals=coupled.residuals,
+        message=coupled.message,
+        tol=tol if method == "iterative" else None,
+        guideline=None,
+    )

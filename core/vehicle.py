@@ -1,0 +1,183 @@
+"""Vehicles as linear lumped-parameter models.
+
+The generalized coordinates ``q`` (upward, from static equilibrium) obey
+
+    M q̈ + C q̇ + K q = Aᵀ f,
+    f = K_t (u − A q) + C_t (u̇ − A q̇),
+
+where ``C`` and ``K`` hold the internal (suspension) elements, each row of the
+contact matrix ``A`` picks out the displacement of one tyre's lower end, and
+the tyre spring ``K_t`` and damper ``C_t`` (diagonal, one per wheel) join it to
+the surface elevation ``u`` under the tyre. The wheel load is the static load
+plus ``f``. The single-degree-of-freedom sprung mass is the case ``A = [1]``:
+its suspension acts directly on the road, through a massless tyre point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .convolution import FilterBank, exponential_kernels
+from .validation import check_number
+
+
+@dataclass(frozen=True, eq=False)
+class LumpedVehicle:
+    """A linear vehicle model with one or more wheels.
+
+    Attributes
+    ----------
+    mass, damping, stiffness : ndarray, shape (dofs, dofs)
+        Mass (kg, kg·m²), internal damping (N·s/m) and internal stiffness
+        (N/m) matrices, symmetric.
+    contact : ndarray, shape (wheels, dofs)
+        Row l gives the displacement of tyre l's lower end from ``q``.
+    tyre_stiffness, tyre_damping : ndarray, shape (wheels,)
+        Contact spring (N/m, positive) and damper (N·s/m, non-negative).
+    axle_offsets : ndarray, shape (wheels,)
+        Distance of each wheel behind the leading wheel (m), the first being 0.
+    static_loads : ndarray, shape (wheels,)
+        Static wheel loads (N), which sum to the weight.
+    name : str
+    """
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    contact: np.ndarray
+    tyre_stiffness: np.ndarray
+    tyre_damping: np.ndarray
+    axle_offsets: np.ndarray
+    static_loads: np.ndarray
+    name: str = "lumped vehicle"
+
+    def __post_init__(self):
+        for field in ("mass", "damping", "stiffness", "contact"):
+            object.__setattr__(self, field, np.atleast_2d(np.asarray(getattr(self, field), dtype=float)))
+        for field in ("tyre_stiffness", "tyre_damping", "axle_offsets", "static_loads"):
+            object.__setattr__(self, field, np.atleast_1d(np.asarray(getattr(self, field), dtype=float)))
+        dofs, wheels = self.mass.shape[0], self.contact.shape[0]
+        for field in ("mass", "damping", "stiffness"):
+            if getattr(self, field).shape != (dofs, dofs):
+                raise ValueError(f"{field} must be {dofs}×{dofs}; got {getattr(self, field).shape}")
+        if self.contact.shape != (wheels, dofs):
+            raise ValueError(f"contact must be wheels×{dofs}; got {self.contact.shape}")
+        for field in ("tyre_stiffness", "tyre_damping", "axle_offsets", "static_loads"):
+            if getattr(self, field).shape != (wheels,):
+                raise ValueError(f"{field} must have one value per wheel ({wheels})")
+        for l in range(wheels):
+            check_number(f"tyre_stiffness[{l}]", self.tyre_stiffness[l], 0, low_open=True)
+            check_number(f"tyre_damping[{l}]", self.tyre_damping[l], 0)
+            check_number(f"axle_offsets[{l}]", self.axle_offsets[l], 0)
+        if self.axle_offsets[0] != 0:
+            raise ValueError(f"axle_offsets[0] = {self.axle_offsets[0]:g} must be 0: offsets are behind the leading wheel")
+        if np.any(np.linalg.eigvalsh(self.mass) <= 0):
+            raise ValueError("mass must be positive definite")
+
+    @classmethod
+    def sdof(cls, mass: float, omega: float, damping_ratio: float, gravity: float = 9.81) -> LumpedVehicle:
+        """Sprung mass on a spring k = m ω² and damper c = 2 ζ m ω (paper, Fig. 3).
+
+        Parameters
+        ----------
+        mass : float, m_v (kg)
+        omega : float, body-bounce frequency ω_v (rad/s)
+        damping_ratio : float, ζ_v in [0, 1)
+        gravity : float, g (m/s²)
+        """
+        mass = check_number("vehicle mass", mass, 0, low_open=True)
+        omega = check_number("vehicle frequency", omega, 0, low_open=True)
+        damping_ratio = check_number("zeta_v", damping_ratio, 0, 1, high_open=True)
+        return cls(
+            mass=[[mass]],
+            damping=[[0.0]],
+            stiffness=[[0.0]],
+            contact=[[1.0]],
+            tyre_stiffness=[mass * omega**2],
+            tyre_damping=[2 * damping_ratio * mass * omega],
+            axle_offsets=[0.0],
+            static_loads=[mass * gravity],
+            name="single-degree-of-freedom sprung mass",
+        )
+
+    @property
+    def wheels(self) -> int:
+        return self.contact.shape[0]
+
+    @property
+    def weight(self) -> float:
+        return float(self.static_loads.sum())
+
+    @property
+    def wheelbase(self) -> float:
+        return float(self.axle_offsets.max())
+
+    def total_damping(self) -> np.ndarray:
+        return self.damping + self.contact.T @ np.diag(self.tyre_damping) @ self.contact
+
+    def total_stiffness(self) -> np.ndarray:
+        return self.stiffness + self.contact.T @ np.diag(self.tyre_stiffness) @ self.contact
+
+    def natural_frequencies(self) -> np.ndarray:
+        """Undamped natural frequencies on rigid ground (rad/s), ascending."""
+        eigenvalues = np.linalg.eigvals(np.linalg.solve(self.mass, self.total_stiffness()))
+        return np.sort(np.sqrt(np.abs(eigenvalues.real)))
+
+    def entry_velocity(self, jumps: np.ndarray) -> np.ndarray:
+        """Velocity jump q̇ (m/s) from sudden rises ``jumps`` (m) under the tyres.
+
+        A step Δu under a tyre damper delivers the impulse C_t Δu.
+        """
+        return np.linalg.solve(self.mass, self.contact.T @ (self.tyre_damping * jumps))
+
+    def load_model(self, dt: float, n: int) -> RoadLoads:
+        """The wheel loads' response to surface elevations sampled every ``dt`` s."""
+        return RoadLoads(self, dt, n)
+
+
+class RoadLoads:
+    """Wheel loads P(t) (N) of a vehicle driven by surface elevations u(t) (m).
+
+    Uses the state ``w = [q, M q̇ − Aᵀ C_t u]``, which stays continuous when
+    ``u`` steps, so the damper impulse at a step needs no special case:
+
+        ẇ = Ã w + B̃ u,    P = P_static + C̃ w + D̃ u + C_t u̇.
+
+    The ``C_t u̇`` term is applied at the samples themselves; the Dirac impulse
+    of a step is not part of the sampled loads.
+    """
+
+    def __init__(self, vehicle: LumpedVehicle, dt: float, n: int):
+        v = vehicle
+        m_inv = np.linalg.inv(v.mass)
+        kt, ct = np.diag(v.tyre_stiffness), np.diag(v.tyre_damping)
+        a = v.contact
+        stiffness, damping = v.total_stiffness(), v.total_damping()
+        dofs = v.mass.shape[0]
+        state_matrix = np.block([[np.zeros((dofs, dofs)), m_inv], [-stiffness, -damping @ m_inv]])
+        input_matrix = np.vstack([m_inv @ a.T @ ct, a.T @ kt - damping @ m_inv @ a.T @ ct])
+        output_matrix = np.hstack([-kt @ a, -ct @ a @ m_inv])
+        self.feedthrough = kt - ct @ a @ m_inv @ a.T @ ct
+        self.rate_feedthrough = ct
+        self.static_loads = v.static_loads
+
+        poles, modes = np.linalg.eig(state_matrix)
+        kernel, start = exponential_kernels(poles, dt, n)
+        left = output_matrix @ modes  # (wheels, states)
+        right = np.linalg.solve(modes, input_matrix)  # (states, wheels)
+        residues = left[:, None, :] * right.T[None, :, :]  # (out, in, states)
+        self._filter = FilterBank(
+            np.real(np.einsum("ois,sk->oik", residues, kernel)),
+            np.real(np.einsum("ois,sk->oik", residues, start)),
+        )
+
+    def __call__(self, elevation: np.ndarray, elevation_rate: np.ndarray) -> np.ndarray:
+        """Loads (wheels, n) for ``elevation`` u and its rate u̇, each (wheels, n)."""
+        return (
+            self.static_loads[:, None]
+            + self._filter(elevation)
+            + self.feedthrough @ elevation
+            + self.rate_feedthrough @ elevation_rate
+        )
