@@ -2,8 +2,8 @@
 
 * :func:`iterate` is the paper's scheme (§3.1): drive the vehicle over the
   deflected surface, recompute the deflection under its wheels, and relax
-  towards the fixed point (plain averaging as in the paper, or Aitken's
-  dynamic relaxation).
+  towards the fixed point (plain averaging as in the paper, or Anderson
+  acceleration of it).
 * :func:`solve_monolithic` integrates bridge modes and vehicle as one linear
   time-varying ODE system with the two-stage Gauss–Legendre method (order 4).
 
@@ -18,7 +18,7 @@ import numpy as np
 
 from .crossing import Grid
 
-UPDATES = ("average", "aitken")
+UPDATES = ("average", "anderson")
 _DIVERGED = 1e8  # relative residual taken as divergence
 
 
@@ -32,7 +32,7 @@ class CoupledSolution:
     deflection : ndarray (n,), deflection at the response point (m, downward)
     converged : bool
     iterations : int, coupling iterations taken (0 for a direct solve)
-    residuals : tuple of float, max|Y_{j+1} − Y_j| / max|Y_{j+1}| after each iteration
+    residuals : tuple of float, the relative residual after each iteration (see :func:`iterate`)
     message : str
     """
 
@@ -50,28 +50,27 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
     Parameters
     ----------
     grid : Grid
-    tol : float, convergence tolerance on the relative change of the deflection under the wheels
+    tol : float
+        Convergence tolerance on max|Y_{j+1} − Y_j| / max|Y_{j+1}|, the relative change
+        of the deflection Y under the wheels. For the Anderson update, Y_{j+1} − Y_j is
+        taken as the averaging step ½(Ŷ_j − Y_j), a true fixed-point residual.
     max_iterations : int, cap on the number of bridge solves after the first
-    update : "average" (Y ← (Y + Ŷ)/2, the paper's) or "aitken" (dynamic relaxation)
+    update : str
+        "average": Y ← (Y + Ŷ)/2, the paper's. "anderson": Anderson acceleration of
+        that average over the last few iterates (it reduces to the average when
+        the history is empty), usually several times fewer iterations.
     """
     initial_loads = grid.loads_on(0.0, 0.0)
     deflection, rate, _ = grid.bridge_response(initial_loads)
+    history = _AndersonHistory(_ANDERSON_DEPTH if update == "anderson" else 0)
     residuals: list[float] = []
-    relaxation, previous_step = 0.5, None
     converged, message = False, ""
     for iteration in range(1, max_iterations + 1):
         target, target_rate, _ = grid.bridge_response(grid.loads_on(deflection, rate))
-        step, rate_step = target - deflection, target_rate - rate
-        if update == "aitken" and previous_step is not None:
-            change = step - previous_step
-            denominator = np.vdot(change, change)
-            if denominator > 0:
-                relaxation = -relaxation * np.vdot(previous_step, change) / denominator
-        previous_step = step
-        deflection = deflection + relaxation * step
-        rate = rate + relaxation * rate_step
+        step = target - deflection
+        deflection, rate = history.advance(deflection, rate, step, target_rate - rate)
         scale = np.max(np.abs(deflection))
-        residual = float(np.max(np.abs(relaxation * step)) / scale) if scale > 0 else 0.0
+        residual = float(0.5 * np.max(np.abs(step)) / scale) if scale > 0 else 0.0
         residuals.append(residual)
         if not np.isfinite(residual) or residual > _DIVERGED:
             message = f"diverged at iteration {iteration} (residual {residual:.3g})"
@@ -88,6 +87,41 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
     loads = grid.loads_on(deflection, rate)
     _, _, at_point = grid.bridge_response(loads)
     return CoupledSolution(loads, at_point, converged, len(residuals), tuple(residuals), message)
+
+
+_ANDERSON_DEPTH = 5
+_MIXING = 0.5  # the paper's average
+
+
+class _AndersonHistory:
+    """Anderson acceleration of the averaged fixed-point update, ``depth`` iterates deep.
+
+    With an iterate x, its step f = G(x) − x and mixing β, the update is
+    x ← x + βf − (ΔX + βΔF) c, where c minimises |f − ΔF c| over the differences
+    of the last ``depth`` iterates. The coefficients come from the deflections;
+    the deflection rates follow with the same combination, as they are linear in it.
+    """
+
+    def __init__(self, depth: int):
+        self.depth = depth
+        self._iterates: list[np.ndarray] = []
+        self._steps: list[np.ndarray] = []
+
+    def advance(self, deflection, rate, step, rate_step):
+        iterate = np.concatenate([deflection.ravel(), rate.ravel()])
+        full_step = np.concatenate([step.ravel(), rate_step.ravel()])
+        update = iterate + _MIXING * full_step
+        if self.depth and self._iterates:
+            size = step.size
+            d_iterates = np.stack([iterate - x for x in self._iterates], axis=1)
+            d_steps = np.stack([full_step - f for f in self._steps], axis=1)
+            coefficients = np.linalg.lstsq(d_steps[:size], step.ravel(), rcond=None)[0]
+            update -= (d_iterates + _MIXING * d_steps) @ coefficients
+        if self.depth:
+            self._iterates = [iterate, *self._iterates][: self.depth]
+            self._steps = [full_step, *self._steps][: self.depth]
+        half = deflection.size
+        return update[:half].reshape(deflection.shape), update[half:].reshape(rate.shape)
 
 
 # Two-stage Gauss–Legendre: nodes c, matrix a, weights ½, ½.

@@ -33,7 +33,7 @@ def simulate(
     tol : float, > 0; the iteration stops when max|Y_{j+1} − Y_j| / max|Y_{j+1}| < tol.
         The default 1e-4 is tight; 0.02 is the paper's setting.
     max_iterations : int, 1 to 10 000; the iteration's cap
-    update : "average" (the paper's) or "aitken"
+    update : "average" (the paper's) or "anderson" (accelerated)
     time_step : float, optional; the sample interval (s), by default chosen from the
         fastest mode (see :meth:`Crossing.default_time_step`)
     """
