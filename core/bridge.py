@@ -13,8 +13,8 @@ come from a formula (the simply-supported beam) or from a table of samples
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -183,18 +183,5 @@ class ModalBridge:
         poles = -zeta * omega + 1j * omega_d
         kernel, start = exponential_kernels(poles, dt, n)
         # h = Im(e^{λt})/ω_d is the displacement impulse response, ḣ = Im(λ e^{λt})/ω_d
-        per_mode = [
-            np.imag(kernel) / omega_d[:, None],
-            np.imag(poles[:, None] * kernel) / omega_d[:, None],
-        ]
-        per_mode_start = [
-            np.imag(start) / omega_d[:, None],
-            np.imag(poles[:, None] * start) / omega_d[:, None],
-        ]
-        modes = self.modes
-        kernels = np.zeros((2 * modes, modes, n))
-        starts = np.zeros((2 * modes, modes, n))
-        for part in range(2):
-            kernels[part * modes + np.arange(modes), np.arange(modes)] = per_mode[part]
-            starts[part * modes + np.arange(modes), np.arange(modes)] = per_mode_start[part]
-        return FilterBank(kernels, starts)
+        scale = poles[None, :, None] ** np.array([0, 1])[:, None, None] / omega_d[None, :, None]
+        return FilterBank(np.imag(scale * kernel), np.imag(scale * start), diagonal=True)

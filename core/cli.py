@@ -71,11 +71,25 @@ def build_parser() -> argparse.ArgumentParser:
     defaults = Case()
     for option, (field, text) in CASE_OPTIONS.items():
         run.add_argument(option, type=_number, default=getattr(defaults, field), help=f"{text} [default: %(default)g]")
-    run.add_argument("--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20 [default: %(default)s]")
+    run.add_argument(
+        "--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20 [default: %(default)s]"
+    )
     run.add_argument("--method", choices=METHODS, default="iterative", help="coupling route [default: %(default)s]")
-    run.add_argument("--tol", type=_number, default=DEFAULT_TOL, help="iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: %(default)g]")
-    run.add_argument("--update", choices=("average", "anderson"), default="average", help="iteration update [default: %(default)s]")
-    run.add_argument("--max-iterations", type=_integer, default=DEFAULT_MAX_ITERATIONS, help="iteration cap, 1–10000 [default: %(default)s]")
+    run.add_argument(
+        "--tol",
+        type=_number,
+        default=DEFAULT_TOL,
+        help="iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: %(default)g]",
+    )
+    run.add_argument(
+        "--update", choices=("average", "anderson"), default="average", help="iteration update [default: %(default)s]"
+    )
+    run.add_argument(
+        "--max-iterations",
+        type=_integer,
+        default=DEFAULT_MAX_ITERATIONS,
+        help="iteration cap, 1–10000 [default: %(default)s]",
+    )
     run.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     run.add_argument(
         "--csv",

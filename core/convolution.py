@@ -63,20 +63,35 @@ class FilterBank:
     kernels, start : ndarray, shape (outputs, inputs, n), real
         Convolution weights and first-sample corrections, as returned (after
         combining modes) from :func:`exponential_kernels`.
+    diagonal : bool
+        If true, the arrays have shape (outputs per input, inputs, n) and input
+        i feeds only its own outputs: ``y[p, i] = k_pi ∗ x_i``, returned
+        flattened to (outputs per input · inputs, n). This avoids mixing
+        through zero kernels when inputs are independent (bridge modes).
     """
 
-    def __init__(self, kernels: np.ndarray, start: np.ndarray):
+    def __init__(self, kernels: np.ndarray, start: np.ndarray, diagonal: bool = False):
         self.n = kernels.shape[-1]
         self.nfft = sp_fft.next_fast_len(2 * self.n - 1, real=True)
+        self.diagonal = diagonal
         self._spectra = sp_fft.rfft(kernels, self.nfft, axis=-1)
         self._start = start
 
     def __call__(self, inputs: np.ndarray) -> np.ndarray:
         """Filter ``inputs`` of shape (inputs, n); return shape (outputs, n)."""
         spectrum = sp_fft.rfft(_sharpen(inputs), self.nfft, axis=-1)
-        mixed = np.einsum("oif,if->of", self._spectra, spectrum)
+        if self.diagonal:
+            mixed = (self._spectra * spectrum).reshape(-1, spectrum.shape[-1])
+        else:
+            mixed = np.einsum("oif,if->of", self._spectra, spectrum)
         outputs = sp_fft.irfft(mixed, self.nfft, axis=-1)[:, : self.n]
-        return outputs + np.einsum("oik,i->ok", self._start, inputs[:, 0])
+        first = inputs[:, 0]
+        if np.any(first):
+            if self.diagonal:
+                outputs += (self._start * first[None, :, None]).reshape(outputs.shape)
+            else:
+                outputs += np.einsum("oik,i->ok", self._start, first)
+        return outputs
 
 
 def _sharpen(samples: np.ndarray) -> np.ndarray:

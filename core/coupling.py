@@ -60,15 +60,18 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
         that average over the last few iterates (it reduces to the average when
         the history is empty), usually several times fewer iterations.
     """
-    initial_loads = grid.loads_on(0.0, 0.0)
-    deflection, rate, _ = grid.bridge_response(initial_loads)
-    history = _AndersonHistory(_ANDERSON_DEPTH if update == "anderson" else 0)
+    deflection, rate, _ = grid.bridge_response(grid.initial_loads)
+    history = _AndersonHistory(_ANDERSON_DEPTH) if update == "anderson" else None
     residuals: list[float] = []
     converged, message = False, ""
     for iteration in range(1, max_iterations + 1):
         target, target_rate, _ = grid.bridge_response(grid.loads_on(deflection, rate))
         step = target - deflection
-        deflection, rate = history.advance(deflection, rate, step, target_rate - rate)
+        if history is None:  # the paper's average
+            deflection = deflection + _MIXING * step
+            rate = rate + _MIXING * (target_rate - rate)
+        else:
+            deflection, rate = history.advance(deflection, rate, step, target_rate - rate)
         scale = np.max(np.abs(deflection))
         residual = float(0.5 * np.max(np.abs(step)) / scale) if scale > 0 else 0.0
         residuals.append(residual)
@@ -80,10 +83,7 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
             message = f"converged in {iteration} iterations (residual {residual:.3g} < tol {tol:g})"
             break
     else:
-        message = (
-            f"did not converge in {max_iterations} iterations "
-            f"(last residual {residuals[-1]:.3g}, tol {tol:g})"
-        )
+        message = f"did not converge in {max_iterations} iterations (last residual {residuals[-1]:.3g}, tol {tol:g})"
     loads = grid.loads_on(deflection, rate)
     _, _, at_point = grid.bridge_response(loads)
     return CoupledSolution(loads, at_point, converged, len(residuals), tuple(residuals), message)
@@ -94,7 +94,7 @@ _MIXING = 0.5  # the paper's average
 
 
 class _AndersonHistory:
-    """Anderson acceleration of the averaged fixed-point update, ``depth`` iterates deep.
+    """Anderson acceleration of the averaged fixed-point update, ``depth`` iterates deep (≥ 1).
 
     With an iterate x, its step f = G(x) − x and mixing β, the update is
     x ← x + βf − (ΔX + βΔF) c, where c minimises |f − ΔF c| over the differences
@@ -111,15 +111,14 @@ class _AndersonHistory:
         iterate = np.concatenate([deflection.ravel(), rate.ravel()])
         full_step = np.concatenate([step.ravel(), rate_step.ravel()])
         update = iterate + _MIXING * full_step
-        if self.depth and self._iterates:
+        if self._iterates:
             size = step.size
             d_iterates = np.stack([iterate - x for x in self._iterates], axis=1)
             d_steps = np.stack([full_step - f for f in self._steps], axis=1)
             coefficients = np.linalg.lstsq(d_steps[:size], step.ravel(), rcond=None)[0]
             update -= (d_iterates + _MIXING * d_steps) @ coefficients
-        if self.depth:
-            self._iterates = [iterate, *self._iterates][: self.depth]
-            self._steps = [full_step, *self._steps][: self.depth]
+        self._iterates = [iterate, *self._iterates][: self.depth]
+        self._steps = [full_step, *self._steps][: self.depth]
         half = deflection.size
         return update[:half].reshape(deflection.shape), update[half:].reshape(rate.shape)
 

@@ -95,7 +95,8 @@ class Crossing:
         if time_step is None:
             time_step = self.default_time_step()
         check_number("time_step", time_step, 0, low_open=True)
-        intervals = max(int(np.ceil(self.duration / time_step)), MIN_SAMPLES)
+        # Allow for rounding, so that the same non-dimensional case gets the same grid on any bridge.
+        intervals = max(int(np.ceil(self.duration / time_step * (1 - 1e-12))), MIN_SAMPLES)
         if intervals + 1 > MAX_SAMPLES:
             raise ValueError(
                 f"the crossing needs {intervals + 1} time samples (duration {self.duration:.3g} s, "
@@ -121,6 +122,7 @@ class Grid:
         self.elevation_rate = speed * crossing.profile.slope(self.positions)
         self.road_loads = vehicle.load_model(self.dt, len(t))
         self._modal_filter = bridge.modal_filter(self.dt, len(t))
+        self.initial_loads = self.road_loads(self.elevation, self.elevation_rate)
 
     def bridge_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Deflection under the wheels, its rate, and at the response point, for ``loads`` (N).
@@ -136,5 +138,9 @@ class Grid:
         return under, under_rate, self.point_shape @ q
 
     def loads_on(self, deflection: np.ndarray, deflection_rate: np.ndarray) -> np.ndarray:
-        """Wheel loads (N) when the surface under each tyre is lowered by ``deflection``."""
-        return self.road_loads(self.elevation - deflection, self.elevation_rate - deflection_rate)
+        """Wheel loads (N) when the surface under each tyre is lowered by ``deflection`` (m).
+
+        The vehicle is linear: these are the initial loads P⁽⁰⁾ (on the undeflected
+        road) less the response to the deflection alone.
+        """
+        return self.initial_loads - self.road_loads.dynamic(deflection, deflection_rate)

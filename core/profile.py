@@ -68,7 +68,9 @@ class Sampled:
         x = np.asarray(self.x, dtype=float)
         heights = np.asarray(self.heights, dtype=float)
         if x.ndim != 1 or len(x) < 2 or heights.shape != x.shape:
-            raise ValueError(f"x and heights must be matching 1-D arrays of at least 2 samples; got {x.shape} and {heights.shape}")
+            raise ValueError(
+                f"x and heights must be matching 1-D arrays of at least 2 samples; got {x.shape} and {heights.shape}"
+            )
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(heights))):
             raise ValueError("x and heights must be finite")
         if x[0] != 0 or np.any(np.diff(x) <= 0):

@@ -171,7 +171,9 @@ class Result:
             "amplification_constant_force": self.amplification_constant_force,
             "static_deflection_m": self.static_deflection,
             "lift_off": self.lift_off,
-            "guideline": None if self.guideline is None else {
+            "guideline": None
+            if self.guideline is None
+            else {
                 "negligible": self.guideline.negligible,
                 "reason": self.guideline.reason,
                 "applies": self.guideline.applies,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from .case import Case
 from .coupling import UPDATES, iterate, solve_monolithic
 from .crossing import Crossing
@@ -66,11 +68,10 @@ def simulate_crossing(
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
     grid = crossing.grid(time_step)
 
-    static_loads = crossing.vehicle.static_loads[:, None] * (grid.t[None, :] * 0 + 1)
-    initial_loads = grid.loads_on(0.0, 0.0)
+    static_loads = np.repeat(crossing.vehicle.static_loads[:, None], len(grid.t), axis=1)
     y_static = crossing.static_deflection
     _, _, y_constant_force = grid.bridge_response(static_loads)
-    _, _, y_initial = grid.bridge_response(initial_loads)
+    _, _, y_initial = grid.bridge_response(grid.initial_loads)
     if method == "iterative":
         coupled = iterate(grid, tol, max_iterations, update)
     else:
@@ -84,7 +85,7 @@ def simulate_crossing(
         y_constant_force=y_constant_force / y_static,
         y_initial=y_initial / y_static,
         y_coupled=coupled.deflection / y_static,
-        load_initial=initial_loads,
+        load_initial=grid.initial_loads,
         load_coupled=coupled.loads,
         static_deflection=y_static,
         converged=coupled.converged,

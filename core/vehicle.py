@@ -72,7 +72,9 @@ class LumpedVehicle:
             check_number(f"tyre_damping[{l}]", self.tyre_damping[l], 0)
             check_number(f"axle_offsets[{l}]", self.axle_offsets[l], 0)
         if self.axle_offsets[0] != 0:
-            raise ValueError(f"axle_offsets[0] = {self.axle_offsets[0]:g} must be 0: offsets are behind the leading wheel")
+            raise ValueError(
+                f"axle_offsets[0] = {self.axle_offsets[0]:g} must be 0: offsets are behind the leading wheel"
+            )
         if np.any(np.linalg.eigvalsh(self.mass) <= 0):
             raise ValueError("mass must be positive definite")
 
@@ -175,9 +177,8 @@ class RoadLoads:
 
     def __call__(self, elevation: np.ndarray, elevation_rate: np.ndarray) -> np.ndarray:
         """Loads (wheels, n) for ``elevation`` u and its rate u̇, each (wheels, n)."""
-        return (
-            self.static_loads[:, None]
-            + self._filter(elevation)
-            + self.feedthrough @ elevation
-            + self.rate_feedthrough @ elevation_rate
-        )
+        return self.static_loads[:, None] + self.dynamic(elevation, elevation_rate)
+
+    def dynamic(self, elevation: np.ndarray, elevation_rate: np.ndarray) -> np.ndarray:
+        """The loads' departure from static (wheels, n); linear in u and u̇."""
+        return self._filter(elevation) + self.feedthrough @ elevation + self.rate_feedthrough @ elevation_rate

@@ -1,0 +1,129 @@
+"""The ``vbi`` command line: contract names, clean errors, atomic output."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from core import Case, simulate
+from core.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(*args):
+    """Run ``python -m core`` as a user would; return (exit code, stdout, stderr)."""
+    done = subprocess.run([sys.executable, "-m", "core", *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    return done.returncode, done.stdout, done.stderr
+
+
+def test_human_summary_of_the_default_case(capsys):
+    assert main(["run"]) == 0
+    out = capsys.readouterr().out
+    expected = simulate(Case())
+    assert f"σ_ε = {100 * expected.std_error:.2f} %" in out
+    assert f"max|ε| = {100 * expected.max_error:.2f} %" in out
+    assert "interaction is IMPORTANT" in out
+    assert "guideline says important" in out
+    assert f"converged in {expected.iterations} iterations" in out
+    assert "α = 0.1, γ = 1, κ = 0.32" in out
+
+
+def test_json_has_the_contract_fields(capsys):
+    assert main(["run", "--alpha", "0.2", "--gamma", "0.4", "--json", "--method", "monolithic"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("std_error", "max_error", "converged", "iterations", "method", "inputs"):
+        assert key in data
+    assert data["method"] == "monolithic"
+    assert data["inputs"]["alpha"] == 0.2 and data["inputs"]["gamma"] == 0.4
+    expected = simulate(Case(alpha=0.2, gamma=0.4), method="monolithic")
+    assert data["std_error"] == pytest.approx(expected.std_error, rel=1e-12)
+    assert data["guideline"]["negligible"] is True
+
+
+def test_csv_has_the_contract_columns(tmp_path, capsys):
+    path = tmp_path / "run.csv"
+    assert main(["run", "--bump", "3", "--zeta-v", "0.1", "--tol", "0.02", "--csv", str(path)]) == 0
+    with path.open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert list(rows[0]) == ["t", "x", "y_constant_force", "y_initial", "y_coupled", "error", "P_initial", "P_coupled"]
+    expected = simulate(Case(bump=3, zeta_v=0.1), tol=0.02)
+    assert len(rows) == len(expected.t)
+    middle = len(rows) // 2
+    assert float(rows[middle]["y_coupled"]) == pytest.approx(expected.y_coupled[middle], rel=1e-8)
+    assert float(rows[0]["P_initial"]) == pytest.approx(expected.load_initial[0, 0], rel=1e-8)
+    assert [p.name for p in tmp_path.iterdir()] == ["run.csv"]  # no temporary left behind
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--alpha", "-1"], "alpha = -1 is out of range"),
+        (["--alpha", "nan"], "alpha = nan is not finite"),
+        (["--gamma", "inf"], "gamma = inf is not finite"),
+        (["--kappa", "0"], "kappa = 0 is out of range"),
+        (["--zeta-v", "1"], "zeta_v = 1 is out of range"),
+        (["--zeta-b", "-0.1"], "zeta_b = -0.1 is out of range"),
+        (["--bump", "-2"], "bump = -2 is out of range"),
+        (["--modes", "0"], "modes = 0 is out of range"),
+        (["--tol", "0"], "tol = 0 is out of range"),
+        (["--method", "euler"], "invalid choice: 'euler'"),
+        (["--alpha", "fast"], "'fast' is not a number"),
+        (["--modes", "three"], "'three' is not an integer"),
+    ],
+    ids=lambda value: value if isinstance(value, str) else " ".join(value),
+)
+def test_bad_input_is_one_clear_line_and_a_nonzero_exit(args, message):
+    code, out, err = run("run", *args)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and message in err
+    assert "Traceback" not in err
+
+
+def test_unwritable_csv_is_a_clean_error_and_leaves_nothing(tmp_path):
+    target = tmp_path / "missing" / "out.csv"
+    code, _, err = run("run", "--csv", str(target))
+    assert code == 2 and f"cannot write {target}" in err and "Traceback" not in err
+    assert not target.parent.exists()
+    a_file = tmp_path / "plain-file"
+    a_file.write_text("")
+    code, _, err = run("run", "--csv", str(a_file / "out.csv"))  # unwritable even for root
+    assert code == 2 and "cannot write" in err and "Not a directory" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plain-file"]
+
+
+def test_a_failed_write_keeps_the_previous_file(tmp_path, monkeypatch):
+    path = tmp_path / "keep.csv"
+    path.write_text("previous\n")
+    import numpy as np
+
+    def broken(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(np, "savetxt", broken)
+    assert main(["run", "--csv", str(path)]) == 2
+    assert path.read_text() == "previous\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["keep.csv"]
+
+
+def test_non_convergence_exits_3_but_still_reports(capsys):
+    assert main(["run", "--kappa", "3", "--max-iterations", "3"]) == 3
+    out = capsys.readouterr().out
+    assert "did not converge in 3 iterations" in out and "not reliable" in out
+
+
+def test_help_and_version():
+    code, out, _ = run("run", "--help")
+    text = " ".join(out.split())
+    assert code == 0 and "--zeta-v" in text and "--csv" in text and "(paper: 0.05–0.20)" in text
+    code, out, _ = run("--version")
+    assert code == 0 and out.startswith("vbi-explorer ")
+
+
+def test_console_script_is_installed():
+    done = subprocess.run(["vbi", "run", "--json"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and json.loads(done.stdout)["converged"] is True

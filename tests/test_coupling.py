@@ -1,0 +1,97 @@
+"""The paper's iteration against the exact monolithic solve, and convergence reporting."""
+
+import numpy as np
+import pytest
+
+from core import Case, Crossing, LumpedVehicle, ModalBridge, Smooth, Step, simulate, simulate_crossing
+
+CASES = {
+    "fig4": Case(),
+    "fig5": Case(alpha=0.2),
+    "fig11-slow": Case(alpha=0.05, zeta_v=0.2, bump=10),
+    "fig11-fast": Case(alpha=0.2, zeta_v=0.2, bump=10),
+    "stiff-vehicle": Case(gamma=2.0, kappa=0.64, zeta_v=0.01, bump=3),
+    "soft-vehicle": Case(gamma=0.5, kappa=0.16, zeta_b=0.05),
+    "heavy": Case(kappa=2.0, zeta_v=0.1),
+    "five-modes": Case(modes=5, alpha=0.15, bump=2),
+}
+
+
+def _scale(result):
+    return max(1.0, np.max(np.abs(result.y_coupled)))
+
+
+@pytest.mark.parametrize("case", CASES.values(), ids=CASES.keys())
+def test_converged_iteration_equals_the_monolithic_solve(case):
+    iterative = simulate(case, tol=1e-9, max_iterations=2000)
+    monolithic = simulate(case, method="monolithic")
+    assert iterative.converged and monolithic.converged
+    assert np.max(np.abs(iterative.y_coupled - monolithic.y_coupled)) < 1e-4 * _scale(monolithic)
+    weight = case.vehicle_mass * case.gravity
+    assert np.max(np.abs(iterative.load_coupled - monolithic.load_coupled)) < 1e-3 * weight * _scale(monolithic)
+    assert iterative.std_error == pytest.approx(monolithic.std_error, abs=1e-4 * _scale(monolithic))
+
+
+def test_anderson_update_reaches_the_same_answer_in_fewer_iterations():
+    average = simulate(Case(), tol=1e-8)
+    anderson = simulate(Case(), tol=1e-8, update="anderson")
+    assert anderson.converged and anderson.iterations < average.iterations
+    np.testing.assert_allclose(anderson.y_coupled, average.y_coupled, atol=1e-6)
+
+
+def test_the_papers_tolerance_converges_in_a_few_iterations_near_the_tight_answer():
+    paper = simulate(Case(), tol=0.02)
+    tight = simulate(Case(), tol=1e-8)
+    assert paper.converged and paper.iterations <= 8
+    assert paper.residuals[-1] < 0.02 <= paper.residuals[-2]
+    assert paper.std_error == pytest.approx(tight.std_error, abs=2e-3)
+
+
+def test_residual_history_records_each_iteration_and_falls():
+    result = simulate(Case(), tol=1e-6)
+    assert len(result.residuals) == result.iterations
+    assert result.residuals[-1] < 1e-6 < result.residuals[0]
+    assert all(later < earlier for earlier, later in zip(result.residuals, result.residuals[1:], strict=False))
+
+
+def test_non_convergence_is_reported_not_hidden():
+    result = simulate(Case(kappa=3.0), max_iterations=3)
+    assert not result.converged
+    assert result.iterations == 3 and len(result.residuals) == 3
+    assert "did not converge in 3 iterations" in result.message
+    assert any("not reliable" in warning for warning in result.warnings)
+
+
+def test_monolithic_reports_a_direct_solve():
+    result = simulate(Case(), method="monolithic")
+    assert result.converged and result.iterations == 0 and result.residuals == ()
+    assert result.tol is None
+
+
+def _pitch_vehicle(mass=30_000.0, inertia=1.2e5, front=2.0, rear=3.0):
+    """A rigid body in bounce and pitch on two suspensions: two wheels, one coupling code."""
+    weight = mass * 9.81
+    return LumpedVehicle(
+        mass=np.diag([mass, inertia]),
+        damping=np.zeros((2, 2)),
+        stiffness=np.zeros((2, 2)),
+        contact=[[1.0, front], [1.0, -rear]],
+        tyre_stiffness=[1.2e6, 1.6e6],
+        tyre_damping=[2.0e4, 2.5e4],
+        axle_offsets=[0.0, front + rear],
+        static_loads=[weight * rear / (front + rear), weight * front / (front + rear)],
+        name="two-axle pitch model",
+    )
+
+
+@pytest.mark.parametrize("profile", [Smooth(), Step(0.01)], ids=["smooth", "step"])
+def test_two_wheel_vehicle_goes_through_the_same_coupling(profile):
+    bridge = ModalBridge.simply_supported(30.0, 10_000.0, 25.0, 0.02, modes=3)
+    crossing = Crossing(bridge, _pitch_vehicle(), profile, speed=20.0)
+    iterative = simulate_crossing(crossing, tol=1e-9, max_iterations=2000, time_step=5e-4)
+    monolithic = simulate_crossing(crossing, method="monolithic", time_step=5e-4)
+    assert iterative.load_coupled.shape == (2, len(iterative.t))
+    assert iterative.t[-1] == pytest.approx(crossing.duration)
+    # The rear wheel meets the step between samples: first order in the step there.
+    tolerance = 2e-4 if profile.entry_step == 0 else 5e-3
+    assert np.max(np.abs(iterative.y_coupled - monolithic.y_coupled)) < tolerance * _scale(monolithic)

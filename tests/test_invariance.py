@@ -1,0 +1,38 @@
+"""The answer depends only on the non-dimensional parameters."""
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from core import Case, simulate
+
+parameters = st.fixed_dictionaries(
+    {
+        "alpha": st.floats(0.03, 0.3),
+        "gamma": st.floats(0.3, 2.5),
+        "kappa": st.floats(0.05, 0.8),
+        "zeta_v": st.floats(0.0, 0.3),
+        "zeta_b": st.floats(0.0, 0.05),
+        "bump": st.sampled_from([0.0, 0.5, 5.0]),
+    }
+)
+bridges = st.fixed_dictionaries(
+    {
+        "span": st.floats(8.0, 120.0),
+        "mass_per_length": st.floats(2_000.0, 60_000.0),
+        "omega_1": st.floats(4.0, 120.0),
+    }
+)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(parameters, bridges)
+def test_same_nondimensional_case_gives_the_same_error_on_any_bridge(nondimensional, bridge):
+    reference = simulate(Case(**nondimensional))
+    scaled = simulate(Case(**nondimensional, **bridge))
+    np.testing.assert_allclose(scaled.tau, reference.tau, atol=1e-12)
+    scale = max(1.0, np.max(np.abs(reference.y_coupled)))
+    np.testing.assert_allclose(scaled.error, reference.error, atol=1e-8 * scale)
+    np.testing.assert_allclose(scaled.y_initial, reference.y_initial, atol=1e-9 * scale)
+    assert abs(scaled.std_error - reference.std_error) < 1e-8 * scale
+    assert scaled.iterations == reference.iterations
