@@ -70,27 +70,31 @@ def main() -> None:
     def error(y):
         return float(np.max(np.abs(y - reference)))
 
-    rtol = 1e-2
+    rtol = 1e-1
     while error(baseline(case, t, "RK45", rtol)) > TARGET_ACCURACY and rtol > 1e-12:
         rtol /= 2
     baseline_seconds = median_seconds(lambda: baseline(case, t, "RK45", rtol), repeats=7)
     baseline_error = error(baseline(case, t, "RK45", rtol))
 
+    coarse_step = 2 * case.crossing().default_time_step()  # still within 1e-3 y_st
     runs = {
         "iterative, tol 1e-4 (default)": dict(method="iterative"),
         "iterative, tol 0.02 (paper)": dict(method="iterative", tol=0.02),
         "iterative, Anderson, tol 1e-4": dict(method="iterative", update="anderson"),
         "monolithic (Gauss-Legendre 4)": dict(method="monolithic"),
+        "iterative at 1e-3: tol 5e-4, 2x step": dict(method="iterative", tol=5e-4, time_step=coarse_step),
+        "monolithic at 1e-3: 2x step": dict(method="monolithic", time_step=coarse_step),
     }
     print(f"Fig. 4 case: {case}")
     print(f"samples per run: {len(t)}; accuracy target {TARGET_ACCURACY:g} y_st against DOP853 at rtol 1e-12\n")
-    print(f"{'route':34s} {'median':>10s} {'error/y_st':>11s} {'iterations':>10s} {'speed-up':>9s}")
-    print(f"{'solve_ivp RK45 baseline, rtol ' + format(rtol, '.2g'):34s} {baseline_seconds * 1e3:8.2f} ms "
+    print(f"{'route':38s} {'median':>10s} {'error/y_st':>11s} {'iterations':>10s} {'speed-up':>9s}")
+    print(f"{'solve_ivp RK45 baseline, rtol ' + format(rtol, '.2g'):38s} {baseline_seconds * 1e3:8.2f} ms "
           f"{baseline_error:11.1e} {'-':>10s} {1:8.1f}x")
     for label, options in runs.items():
         result = simulate(case, **options)
         seconds = median_seconds(lambda options=options: simulate(case, **options), repeats=51)
-        print(f"{label:34s} {seconds * 1e3:8.2f} ms {error(result.y_coupled):11.1e} {result.iterations:10d} "
+        accuracy = error(np.interp(t, result.t, result.y_coupled))
+        print(f"{label:38s} {seconds * 1e3:8.2f} ms {accuracy:11.1e} {result.iterations:10d} "
               f"{baseline_seconds / seconds:8.1f}x")
 
 
