@@ -88,14 +88,18 @@ def main() -> None:
     print(f"Fig. 4 case: {case}")
     print(f"samples per run: {len(t)}; accuracy target {TARGET_ACCURACY:g} y_st against DOP853 at rtol 1e-12\n")
     print(f"{'route':38s} {'median':>10s} {'error/y_st':>11s} {'iterations':>10s} {'speed-up':>9s}")
-    print(f"{'solve_ivp RK45 baseline, rtol ' + format(rtol, '.2g'):38s} {baseline_seconds * 1e3:8.2f} ms "
-          f"{baseline_error:11.1e} {'-':>10s} {1:8.1f}x")
+    print(
+        f"{'solve_ivp RK45 baseline, rtol ' + format(rtol, '.2g'):38s} {baseline_seconds * 1e3:8.2f} ms "
+        f"{baseline_error:11.1e} {'-':>10s} {1:8.1f}x"
+    )
     for label, options in runs.items():
         result = simulate(case, **options)
         seconds = median_seconds(lambda options=options: simulate(case, **options), repeats=51)
         accuracy = error(np.interp(t, result.t, result.y_coupled))
-        print(f"{label:38s} {seconds * 1e3:8.2f} ms {accuracy:11.1e} {result.iterations:10d} "
-              f"{baseline_seconds / seconds:8.1f}x")
+        print(
+            f"{label:38s} {seconds * 1e3:8.2f} ms {accuracy:11.1e} {result.iterations:10d} "
+            f"{baseline_seconds / seconds:8.1f}x"
+        )
 
 
 if __name__ == "__main__":

@@ -7,8 +7,10 @@ the coupling iteration did not converge (the results are still reported).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -98,7 +100,35 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the time histories: t (s), x (m), y_constant_force, y_initial, y_coupled, error "
         "(all ÷ y_st), P_initial and P_coupled (N)",
     )
+    serve = commands.add_parser(
+        "serve",
+        help="start the interactive dashboard",
+        description="Serve the dashboard with `panel serve`; open the printed address in a browser.",
+    )
+    serve.add_argument("--port", type=_integer, default=5006, help="port, 1–65535 [default: %(default)s]")
+    serve.add_argument("--address", default="127.0.0.1", help="address to listen on [default: %(default)s]")
+    serve.add_argument("--show", action="store_true", help="open a browser tab")
     return parser
+
+
+def _serve(args) -> int:
+    """Run `panel serve` on the dashboard; core itself imports nothing of Panel."""
+    if not 1 <= args.port <= 65535:
+        raise ValueError(f"port = {args.port} is out of range; expected an integer from 1 to 65535")
+    spec = importlib.util.find_spec("dashboard")
+    if spec is None or spec.origin is None:
+        raise ValueError("the dashboard package is not installed; run: pip install -e .")
+    app = Path(spec.origin).with_name("app.py")
+    origin = f"{args.address}:{args.port}"
+    command = [sys.executable, "-m", "panel", "serve", str(app), "--port", str(args.port),
+               "--address", args.address, "--allow-websocket-origin", origin]  # fmt: skip
+    if args.show:
+        command.append("--show")
+    print(f"VBI Explorer dashboard: http://{origin}/app  (Ctrl+C to stop)", flush=True)
+    try:
+        return subprocess.call(command)
+    except KeyboardInterrupt:
+        return 0
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
@@ -165,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return _run(args)
+        return _serve(args) if args.command == "serve" else _run(args)
     except ValueError as error:
         print(f"vbi {args.command}: error: {error}", file=sys.stderr)
     except OSError as error:

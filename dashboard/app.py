@@ -1,0 +1,20 @@
+"""Entry point: ``panel serve dashboard/app.py`` (or ``vbi serve``)."""
+
+import sys
+from pathlib import Path
+
+import panel as pn
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # so that a plain checkout serves too
+
+from dashboard.explorer import Explorer  # noqa: E402
+
+pn.extension(sizing_mode="stretch_width", notifications=False)
+
+
+def create_app():
+    """One Explorer per browser session, restored from the page URL."""
+    return Explorer(location=pn.state.location).template()
+
+
+create_app().servable()

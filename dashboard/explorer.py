@@ -1,0 +1,354 @@
+"""The dashboard: one Viewer holding the inputs, views that draw core's results."""
+
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+
+import holoviews as hv
+import panel as pn
+import param
+
+from core import Case, __version__
+from core.guideline import STUDIED_RANGES
+
+from . import plots
+from .presets import BRIDGES, CASES, NOTES
+from .solver import solve
+from .theme import Fast
+from .verdict import verdict
+
+NONDIMENSIONAL = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
+BRIDGE = ("span", "mass_per_length", "bridge_frequency")
+VEHICLE = ("vehicle_mass", "vehicle_frequency", "speed", "step_height")
+SOLVER = ("modes", "method", "tol")
+# What a shared link carries, in the order it is applied: the bridge, then the case.
+URL_PARAMETERS = BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis",)
+CHOOSE = "—"
+TOLERANCES = {"0.02 (the paper's)": 0.02, "1e-3": 1e-3, "1e-4 (default)": 1e-4, "1e-6": 1e-6}
+
+ABOUT = f"""
+**What am I looking at?** A heavy vehicle (a sprung mass on a spring and damper) crosses a bridge
+(its first few vibration modes). The top plot shows the midspan deflection, drawn downward: under a
+**constant moving force**, under the **initial wheel loads** the vehicle would exert on a rigid road,
+and with the **coupled vehicle**, whose wheel load responds to the bridge's motion. The gap between
+the last two is the error ε(t) of ignoring interaction; the gauge shows its standard deviation σ_ε
+against the 5 % threshold. Method: M. F. Green & D. Cebon, *Dynamic interaction between heavy
+vehicles and highway bridges*, Computers & Structures 62(2), 253–264 (1997). VBI Explorer {__version__}.
+"""
+
+
+def _studied(name: str) -> str:
+    low, high = STUDIED_RANGES[name]
+    return f"paper studied {low:g}–{high:g}"
+
+
+class Explorer(pn.viewable.Viewer):
+    """Inputs of one browser session, the last good result, and the views of it."""
+
+    alpha = param.Number(
+        0.1, bounds=(0.01, 0.5), step=0.005, label="Speed parameter α = πV/(ω₁L)", doc=_studied("alpha")
+    )
+    gamma = param.Number(1.0, bounds=(0.1, 4.0), step=0.01, label="Frequency ratio γ = ω_v/ω₁", doc=_studied("gamma"))
+    kappa = param.Number(0.32, bounds=(0.01, 2.0), step=0.01, label="Mass ratio κ = 2m_v/(mL)", doc=_studied("kappa"))
+    zeta_v = param.Number(0.05, bounds=(0.0, 0.5), step=0.005, label="Vehicle damping ζ_v", doc=_studied("zeta_v"))
+    zeta_b = param.Number(0.02, bounds=(0.0, 0.1), step=0.001, label="Bridge damping ζ_b", doc=_studied("zeta_b"))
+    bump = param.Number(0.0, bounds=(0.0, 20.0), step=0.1, label="Step at entry h_s = H_s/y_st", doc=_studied("bump"))
+
+    modes = param.Integer(3, bounds=(1, 10), label="Bridge modes")
+    method = param.Selector(default="iterative", objects=["iterative", "monolithic"], label="Coupling method")
+    tol = param.Selector(default=1e-4, objects=TOLERANCES, label="Iteration tolerance")
+    x_axis = param.Selector(
+        default="time", objects={"time t (s)": "time", "position x/L": "position"}, label="Horizontal axis"
+    )
+
+    case_preset = param.Selector(default=CHOOSE, objects=[CHOOSE, *CASES], label="Case from the paper")
+    bridge_preset = param.Selector(default=CHOOSE, objects=[CHOOSE, *BRIDGES], label="Bridge")
+
+    span = param.Number(40.0, bounds=(5.0, 200.0), step=0.5, label="Span L (m)")
+    mass_per_length = param.Number(12.0, bounds=(0.5, 100.0), step=0.1, label="Mass per length m (t/m)")
+    bridge_frequency = param.Number(20 / (2 * math.pi), bounds=(0.3, 30.0), step=0.01, label="First frequency f₁ (Hz)")
+    vehicle_mass = param.Number(76.8, bounds=(0.5, 5000.0), step=0.5, label="Vehicle mass m_v (t)")
+    vehicle_frequency = param.Number(
+        20 / (2 * math.pi), bounds=(0.05, 50.0), step=0.01, label="Body-bounce frequency f_v (Hz)"
+    )
+    speed = param.Number(91.67, bounds=(0.5, 2000.0), step=1.0, label="Speed V (km/h)")
+    step_height = param.Number(0.0, bounds=(0.0, 2000.0), step=1.0, label="Step height at entry H_s (mm)")
+
+    result = param.Parameter(default=None, precedence=-1, doc="The last result that solved and converged.")
+    status = param.String(default="", precedence=-1, doc="Why the inputs on screen are not the result shown.")
+
+    def __init__(self, location=None, **params):
+        super().__init__(**params)
+        self._syncing = False
+        self._location = location
+        self._pipe = hv.streams.Pipe(data=None)
+        self._gauge = pn.indicators.Dial(
+            name="σ_ε",
+            value=0.0,
+            bounds=(0, 20),
+            format="{value:.2f} %",
+            colors=[(0.25, "#2ca02c"), (1, "#d62728")],
+            width=230,
+            height=230,
+        )
+        self._max_error = pn.indicators.Number(
+            name="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
+        )
+        if location is not None and location.query_params:
+            self.apply_query(location.query_params)
+        self._sync_physical()
+        self._solve()
+        if self.result is None:  # defaults always solve; a bad link must not leave an empty page
+            self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE})
+            self._sync_physical()
+            self._solve()
+        if location is not None:
+            self.param.watch(self._publish_query, list(URL_PARAMETERS))
+            self._publish_query()
+
+    # -- input synchronisation ------------------------------------------------------------
+    @contextmanager
+    def _synchronising(self):
+        self._syncing, previous = True, self._syncing
+        try:
+            yield
+        finally:
+            self._syncing = previous
+
+    def case(self) -> Case:
+        """The non-dimensional case on the bridge in the physical panel."""
+        return Case(
+            alpha=self.alpha, gamma=self.gamma, kappa=self.kappa, zeta_v=self.zeta_v, zeta_b=self.zeta_b,
+            bump=self.bump, modes=self.modes, span=self.span, mass_per_length=1000 * self.mass_per_length,
+            omega_1=2 * math.pi * self.bridge_frequency,
+        )  # fmt: skip
+
+    def _sync_physical(self) -> bool:
+        """Show the vehicle, speed and step that the non-dimensional case implies on this bridge."""
+        try:
+            physical = self.case().physical()
+            with self._synchronising():
+                self.param.update(
+                    vehicle_mass=physical["vehicle_mass_kg"] / 1000,
+                    vehicle_frequency=physical["vehicle_frequency_hz"],
+                    speed=physical["speed_km_per_h"],
+                    step_height=1000 * physical["step_height_m"],
+                )
+        except ValueError as error:
+            self.status = f"Not computed: {error}. The plots show the last good case."
+            return False
+        return True
+
+    @param.depends(*NONDIMENSIONAL, "modes", watch=True)
+    def _nondimensional_changed(self):
+        if self._syncing:
+            return
+        if self._sync_physical():
+            self._solve()
+
+    @param.depends(*BRIDGE, *VEHICLE, watch=True)
+    def _physical_changed(self):
+        """A what-if in physical units: keep the truck, recompute the non-dimensional case."""
+        if self._syncing:
+            return
+        try:
+            case = Case.from_physical(
+                span=self.span, mass_per_length=1000 * self.mass_per_length, bridge_frequency=self.bridge_frequency,
+                bridge_damping=self.zeta_b, vehicle_mass=1000 * self.vehicle_mass,
+                vehicle_frequency=self.vehicle_frequency, vehicle_damping=self.zeta_v, speed=self.speed / 3.6,
+                step_height=self.step_height / 1000, modes=self.modes,
+            )  # fmt: skip
+            values = {name: getattr(case, name) for name in ("alpha", "gamma", "kappa", "bump")}
+            for name, value in values.items():
+                low, high = self.param[name].bounds
+                if not low <= value <= high:
+                    raise ValueError(
+                        f"these inputs give {name} = {value:.4g}, outside the dashboard's range {low:g}–{high:g}"
+                    )
+            with self._synchronising():
+                self.param.update(values)
+        except ValueError as error:
+            self.status = f"Not computed: {error}. The plots show the last good case."
+            return
+        self._solve()
+
+    @param.depends("method", "tol", watch=True)
+    def _solver_changed(self):
+        self._solve()
+
+    @param.depends("case_preset", watch=True)
+    def _apply_case_preset(self):
+        if self.case_preset in CASES:
+            self.param.update(CASES[self.case_preset])
+
+    @param.depends("bridge_preset", watch=True)
+    def _apply_bridge_preset(self):
+        if self.bridge_preset in BRIDGES:
+            self.param.update(BRIDGES[self.bridge_preset])
+
+    # -- solving --------------------------------------------------------------------------
+    def _solve(self):
+        """Solve the case on screen; on failure keep the last good result and say why."""
+        try:
+            result = solve(
+                self.alpha, self.gamma, self.kappa, self.zeta_v, self.zeta_b, self.bump, self.modes, self.method,
+                self.tol, self.span, 1000 * self.mass_per_length, 2 * math.pi * self.bridge_frequency,
+            )  # fmt: skip
+        except ValueError as error:
+            self.status = f"Not computed: {error}. The plots show the last good case."
+            return
+        if not result.converged:
+            self.status = (
+                f"The coupling iteration {result.message}. The plots show the last good case; "
+                "try the monolithic method under Advanced."
+            )
+            return
+        self.status = ""
+        self.result = result
+
+    # -- the URL --------------------------------------------------------------------------
+    def query(self) -> dict[str, str]:
+        """The inputs a shared link carries."""
+        return {name: repr(getattr(self, name)) if isinstance(getattr(self, name), float) else str(getattr(self, name))
+                for name in URL_PARAMETERS}  # fmt: skip
+
+    def apply_query(self, query: dict) -> None:
+        """Restore inputs from a link: the bridge first, then the case. Bad values are reported, not applied."""
+        problems = []
+        with self._synchronising():
+            for name in URL_PARAMETERS:
+                if name not in query:
+                    continue
+                text = query[name]
+                try:
+                    value = self._parse(name, text)
+                    setattr(self, name, value)
+                except (TypeError, ValueError):
+                    problems.append(f"{name} = {text!r}")
+        if problems:
+            self.status = "Ignored from the link: " + ", ".join(problems) + "."
+
+    def _parse(self, name: str, text):
+        parameter = self.param[name]
+        if isinstance(parameter, param.Selector):
+            choices = list(parameter.objects.values()) if isinstance(parameter.objects, dict) else parameter.objects
+            for choice in choices:
+                if str(choice) == str(text) or (isinstance(choice, float) and _same_float(choice, text)):
+                    return choice
+            raise ValueError(name)
+        if isinstance(parameter, param.Integer):
+            return int(text)
+        value = float(text)
+        if not math.isfinite(value):
+            raise ValueError(name)
+        return value
+
+    def _publish_query(self, *events):
+        self._location.update_query(**self.query())
+
+    # -- views ----------------------------------------------------------------------------
+    @param.depends("result", "x_axis", watch=True)
+    def _redraw(self):
+        self._pipe.send(plots.frame(self.result, self.x_axis))
+        self._show_indicators()
+
+    def _show_indicators(self):
+        sigma = 100 * self.result.std_error
+        top = max(20.0, 10 * math.ceil(sigma / 10 * 1.1))
+        value = round(sigma, 3)
+        colors = [(5 / top, "#2ca02c"), (1, "#d62728")]
+        # The value is checked against the bounds in force: widen them first, narrow them last.
+        if top > self._gauge.bounds[1]:
+            self._gauge.bounds = (0, top)
+            self._gauge.param.update(value=value, colors=colors)
+        else:
+            self._gauge.param.update(value=value, colors=colors)
+            self._gauge.bounds = (0, top)
+        self._max_error.value = round(100 * self.result.max_error, 2)
+
+    @property
+    def gauge(self) -> pn.indicators.Dial:
+        return self._gauge
+
+    @property
+    def max_error_indicator(self) -> pn.indicators.Number:
+        return self._max_error
+
+    @param.depends("result")
+    def verdict_view(self):
+        kind, text = verdict(self.result)
+        return pn.pane.Alert(text, alert_type=kind, sizing_mode="stretch_width", margin=(0, 10))
+
+    @param.depends("status")
+    def status_view(self):
+        return pn.pane.Alert(self.status, alert_type="warning", visible=bool(self.status),
+                             sizing_mode="stretch_width")  # fmt: skip
+
+    @param.depends("bridge_preset")
+    def bridge_note(self):
+        return pn.pane.Markdown(NOTES.get(self.bridge_preset, ""), styles={"font-size": "0.85em"})
+
+    def plot(self, builder) -> hv.DynamicMap:
+        """A DynamicMap of ``builder`` over this session's results: the figure stays, the data change."""
+        return hv.DynamicMap(builder, streams=[self._pipe])
+
+    def _inputs(self):
+        sliders = {name: {"type": pn.widgets.FloatSlider, "throttled": True} for name in NONDIMENSIONAL}
+        nondimensional = pn.Param(self.param, parameters=list(NONDIMENSIONAL), widgets=sliders, show_name=False)
+        hints = pn.pane.Markdown(
+            "Paper's studied ranges: " + "; ".join(f"{name} {_studied(name)[14:]}" for name in NONDIMENSIONAL),
+            styles={"font-size": "0.8em"},
+        )
+        bridge = pn.Param(self.param, parameters=list(BRIDGE) + ["zeta_b"], show_name=False,
+                          widgets={name: pn.widgets.FloatInput for name in BRIDGE})  # fmt: skip
+        vehicle = pn.Param(self.param, parameters=list(VEHICLE) + ["zeta_v"], show_name=False,
+                           widgets={name: pn.widgets.FloatInput for name in VEHICLE})  # fmt: skip
+        physical = pn.Column(
+            pn.pane.Markdown("**Bridge**"), bridge, pn.pane.Markdown("**Vehicle**"), vehicle,
+            pn.pane.Markdown("Edits here recompute α, γ, κ and h_s (and the reverse).", styles={"font-size": "0.8em"}),
+        )  # fmt: skip
+        advanced = pn.Card(
+            pn.Param(self.param, parameters=list(SOLVER) + ["x_axis"], show_name=False),
+            title="Advanced", collapsed=True, sizing_mode="stretch_width",
+        )  # fmt: skip
+        presets = pn.Param(self.param, parameters=["case_preset", "bridge_preset"], show_name=False)
+        tabs = pn.Tabs(("Non-dimensional", pn.Column(nondimensional, hints)), ("Physical units", physical))
+        return pn.Column(presets, self.bridge_note, tabs, advanced, sizing_mode="stretch_width")
+
+    def _outputs(self):
+        indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self.verdict_view,
+                            sizing_mode="stretch_width")  # fmt: skip
+        return pn.Column(
+            pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"),
+            self.status_view,
+            indicators,
+            self.plot(plots.deflection),
+            pn.Row(self.plot(plots.error), self.plot(plots.loads), sizing_mode="stretch_width"),
+            self.plot(plots.convergence),
+            sizing_mode="stretch_width",
+        )
+
+    def template(self) -> pn.template.FastListTemplate:
+        """The whole page. System fonts only: the page makes no request off the machine."""
+        return pn.template.FastListTemplate(
+            title="VBI Explorer: heavy vehicles on highway bridges",
+            sidebar=[self._inputs()],
+            main=[self._outputs()],
+            font="system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif",
+            font_url="",
+            design=Fast,
+            accent="#1f4e79",
+            sidebar_width=380,
+            main_layout=None,
+        )
+
+    def __panel__(self):
+        return pn.Row(pn.Column(self._inputs(), width=380), self._outputs(), sizing_mode="stretch_width")
+
+
+def _same_float(choice: float, text) -> bool:
+    try:
+        return math.isclose(choice, float(text), rel_tol=1e-12)
+    except ValueError:
+        return False
