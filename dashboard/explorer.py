@@ -95,14 +95,17 @@ class Explorer(pn.viewable.Viewer):
         self._max_error = pn.indicators.Number(
             name="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
         )
-        if location is not None and location.query_params:
-            self.apply_query(location.query_params)
+        ignored = self.apply_query(location.query_params) if location is not None else []
         self._sync_physical()
         self._solve()
         if self.result is None:  # defaults always solve; a bad link must not leave an empty page
-            self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE})
+            ignored.append("the case as a whole, which could not be solved")
+            with self._synchronising():
+                self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE})
             self._sync_physical()
             self._solve()
+        if ignored:
+            self.status = "Ignored from the link: " + ", ".join(ignored) + "."
         if location is not None:
             self.param.watch(self._publish_query, list(URL_PARAMETERS))
             self._publish_query()
@@ -213,8 +216,8 @@ class Explorer(pn.viewable.Viewer):
         return {name: repr(getattr(self, name)) if isinstance(getattr(self, name), float) else str(getattr(self, name))
                 for name in URL_PARAMETERS}  # fmt: skip
 
-    def apply_query(self, query: dict) -> None:
-        """Restore inputs from a link: the bridge first, then the case. Bad values are reported, not applied."""
+    def apply_query(self, query: dict) -> list[str]:
+        """Restore inputs from a link: the bridge first, then the case. Returns what was not applied."""
         problems = []
         with self._synchronising():
             for name in URL_PARAMETERS:
@@ -225,9 +228,8 @@ class Explorer(pn.viewable.Viewer):
                     value = self._parse(name, text)
                     setattr(self, name, value)
                 except (TypeError, ValueError):
-                    problems.append(f"{name} = {text!r}")
-        if problems:
-            self.status = "Ignored from the link: " + ", ".join(problems) + "."
+                    problems.append(f"{name} = {text}")
+        return problems
 
     def _parse(self, name: str, text):
         parameter = self.param[name]

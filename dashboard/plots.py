@@ -8,6 +8,8 @@ import numpy as np
 from core import THRESHOLD
 
 COLORS = {"constant": "#7f7f7f", "initial": "#1f77b4", "coupled": "#d62728"}
+hv.extension("bokeh", logo=False)  # the options below are Bokeh options
+
 X_AXES = {"time": ("t", "time t (s)"), "position": ("x_over_l", "leading wheel position x/L")}
 
 

@@ -11,7 +11,7 @@ import pytest
 from core import Case, simulate
 from core.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def run(*args):

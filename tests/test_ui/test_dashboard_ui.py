@@ -1,0 +1,83 @@
+"""The served dashboard in a real headless Chromium."""
+
+from pathlib import Path
+from urllib.parse import urlparse
+
+from playwright.sync_api import expect
+
+from core import Case, simulate
+
+STATE_JS = (Path(__file__).parent / "bokeh_state.js").read_text()
+
+
+def state(page):
+    return page.evaluate(STATE_JS)
+
+
+def gauge_text(page) -> str:
+    return state(page)["gauge"]
+
+
+def wait_for_gauge(page, text: str, timeout=20_000):
+    page.wait_for_function(f"(text) => ({STATE_JS})().gauge === text", arg=text, timeout=timeout)
+
+
+def wait_until_changed(page, before: str, timeout=20_000):
+    page.wait_for_function(f"(before) => ({STATE_JS})().fingerprint !== before", arg=before, timeout=timeout)
+
+
+def open_app(page, url):
+    page.goto(url)
+    page.wait_for_selector("canvas", timeout=30_000)
+    page.wait_for_function(f"() => ({STATE_JS})().gauge !== null", timeout=30_000)
+
+
+def off_machine(requests):
+    allowed = {"127.0.0.1"}
+    return [url for url in requests if urlparse(url.removeprefix("blob:")).hostname not in allowed
+            and not url.startswith("data:")]  # fmt: skip
+
+
+def test_the_page_loads_with_every_widget_and_plot_and_nothing_else(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app)
+    # six case sliders, the two dampings again in the physical tab, and the modes under Advanced
+    expect(page.locator(".noUi-handle")).to_have_count(9)
+    assert page.locator("canvas").count() >= 5  # the dial and four plots
+    expect(page.locator("body")).to_contain_text("Interaction matters here")
+    expect(page.locator("body")).to_contain_text("Green & D. Cebon")
+    assert gauge_text(page) == f"{100 * simulate(Case()).std_error:.2f} %"
+    assert off_machine(page.requests) == []
+    assert page.console_errors == []
+
+
+def test_moving_a_slider_changes_the_plot_and_the_gauge(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app)
+    before, gauge_before = state(page)["fingerprint"], gauge_text(page)
+    handle = page.locator(".noUi-handle").first  # speed parameter α
+    handle.focus()
+    for _ in range(4):
+        handle.press("ArrowRight")
+    wait_until_changed(page, before)
+    wait_for_gauge(page, f"{100 * simulate(Case(alpha=0.12)).std_error:.2f} %")
+    assert gauge_text(page) != gauge_before
+    assert page.console_errors == []
+
+
+def test_a_preset_applies(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app)
+    before = state(page)["fingerprint"]
+    page.locator("select").first.select_option(label="Fig. 5: α = 0.2, smooth")
+    wait_until_changed(page, before)
+    wait_for_gauge(page, f"{100 * simulate(Case(alpha=0.2)).std_error:.2f} %")
+    page.wait_for_function("() => window.location.search.includes('alpha=0.2&')", timeout=20_000)
+    assert off_machine(page.requests) == [] and page.console_errors == []
+
+
+def test_a_shared_link_reopens_the_case(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app + "?alpha=0.05&zeta_v=0.2&bump=10.0")
+    assert gauge_text(page) == f"{100 * simulate(Case(alpha=0.05, zeta_v=0.2, bump=10.0)).std_error:.2f} %"
+    expect(page.locator("body")).to_contain_text("lift off")
