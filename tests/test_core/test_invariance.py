@@ -28,11 +28,23 @@ bridges = st.fixed_dictionaries(
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(parameters, bridges)
 def test_same_nondimensional_case_gives_the_same_error_on_any_bridge(nondimensional, bridge):
-    reference = simulate(Case(**nondimensional))
-    scaled = simulate(Case(**nondimensional, **bridge))
+    reference = simulate(Case(**nondimensional), method="monolithic")
+    scaled = simulate(Case(**nondimensional, **bridge), method="monolithic")
     np.testing.assert_allclose(scaled.tau, reference.tau, atol=1e-12)
     scale = max(1.0, np.max(np.abs(reference.y_coupled)))
-    np.testing.assert_allclose(scaled.error, reference.error, atol=1e-8 * scale)
-    np.testing.assert_allclose(scaled.y_initial, reference.y_initial, atol=1e-9 * scale)
-    assert abs(scaled.std_error - reference.std_error) < 1e-8 * scale
-    assert scaled.iterations == reference.iterations
+    np.testing.assert_allclose(scaled.error, reference.error, atol=1e-10 * scale)
+    np.testing.assert_allclose(scaled.y_initial, reference.y_initial, atol=1e-10 * scale)
+    assert abs(scaled.std_error - reference.std_error) < 1e-10 * scale
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(parameters, bridges)
+def test_the_iteration_is_invariant_to_within_its_tolerance(nondimensional, bridge):
+    # Rounding differs between bridges, and a slowly converging iteration amplifies it
+    # (by iteration 70 of an undamped case the residuals differ in the fourth digit),
+    # so the iterates agree to the convergence tolerance, not to rounding.
+    reference = simulate(Case(**nondimensional), tol=1e-8, max_iterations=5000)
+    scaled = simulate(Case(**nondimensional, **bridge), tol=1e-8, max_iterations=5000)
+    assert reference.converged and scaled.converged
+    scale = max(1.0, np.max(np.abs(reference.y_coupled)))
+    np.testing.assert_allclose(scaled.error, reference.error, atol=1e-6 * scale)
