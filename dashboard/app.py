@@ -9,7 +9,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # so that a plain 
 
 from dashboard.explorer import Explorer  # noqa: E402
 
-pn.extension(sizing_mode="stretch_width", notifications=False)
+pn.extension("echarts", sizing_mode="stretch_width", notifications=False)
 
 
 def create_app():

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import math
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 
 import holoviews as hv
 import panel as pn
@@ -17,6 +18,9 @@ from .presets import BRIDGES, CASES, NOTES
 from .solver import solve
 from .theme import Fast
 from .verdict import verdict
+from .widgets import PromptSlider
+
+pn.extension("echarts")  # the σ_ε gauge; Panel serves ECharts from its own files
 
 NONDIMENSIONAL = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
 BRIDGE = ("span", "mass_per_length", "bridge_frequency")
@@ -41,6 +45,32 @@ vehicles and highway bridges*, Computers & Structures 62(2), 253–264 (1997). V
 def _studied(name: str) -> str:
     low, high = STUDIED_RANGES[name]
     return f"paper studied {low:g}–{high:g}"
+
+
+def _batched(method):
+    """Run an input handler as one batch of page updates."""
+
+    @functools.wraps(method)
+    def run(self, *args, **kwargs):
+        with _one_batch():
+            return method(self, *args, **kwargs)
+
+    return run
+
+
+@contextmanager
+def _one_batch():
+    """Send every plot's changes together, and let Bokeh re-index the document's models once.
+
+    Each HoloViews plot update freezes the document's model graph and re-indexes it on
+    release; an outer freeze defers that to the end, which is most of an update's cost.
+    """
+    document = pn.state.curdoc
+    with ExitStack() as stack:
+        if document is not None:
+            stack.enter_context(document.models.freeze())
+        stack.enter_context(pn.io.hold())
+        yield
 
 
 class Explorer(pn.viewable.Viewer):
@@ -83,18 +113,21 @@ class Explorer(pn.viewable.Viewer):
         self._syncing = False
         self._location = location
         self._pipe = hv.streams.Pipe(data=None)
-        self._gauge = pn.indicators.Dial(
+        self._gauge = pn.indicators.Gauge(
             name="σ_ε",
             value=0.0,
             bounds=(0, 20),
-            format="{value:.2f} %",
+            format="{value} %",
             colors=[(0.25, "#2ca02c"), (1, "#d62728")],
-            width=230,
-            height=230,
+            custom_opts={"animation": False},
+            width=260,
+            height=260,
         )
         self._max_error = pn.indicators.Number(
             name="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
         )
+        self._verdict = pn.pane.Alert("", alert_type="success", sizing_mode="stretch_width", margin=(0, 10))
+        self._status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
         ignored = self.apply_query(location.query_params) if location is not None else []
         self._sync_physical()
         self._solve()
@@ -144,6 +177,7 @@ class Explorer(pn.viewable.Viewer):
         return True
 
     @param.depends(*NONDIMENSIONAL, "modes", watch=True)
+    @_batched
     def _nondimensional_changed(self):
         if self._syncing:
             return
@@ -151,6 +185,7 @@ class Explorer(pn.viewable.Viewer):
             self._solve()
 
     @param.depends(*BRIDGE, *VEHICLE, watch=True)
+    @_batched
     def _physical_changed(self):
         """A what-if in physical units: keep the truck, recompute the non-dimensional case."""
         if self._syncing:
@@ -177,15 +212,18 @@ class Explorer(pn.viewable.Viewer):
         self._solve()
 
     @param.depends("method", "tol", watch=True)
+    @_batched
     def _solver_changed(self):
         self._solve()
 
     @param.depends("case_preset", watch=True)
+    @_batched
     def _apply_case_preset(self):
         if self.case_preset in CASES:
             self.param.update(CASES[self.case_preset])
 
     @param.depends("bridge_preset", watch=True)
+    @_batched
     def _apply_bridge_preset(self):
         if self.bridge_preset in BRIDGES:
             self.param.update(BRIDGES[self.bridge_preset])
@@ -252,40 +290,43 @@ class Explorer(pn.viewable.Viewer):
     # -- views ----------------------------------------------------------------------------
     @param.depends("result", "x_axis", watch=True)
     def _redraw(self):
-        self._pipe.send(plots.frame(self.result, self.x_axis))
-        self._show_indicators()
+        with _one_batch():
+            self._pipe.send(plots.frame(self.result, self.x_axis))
+            self._show_indicators()
 
     def _show_indicators(self):
         sigma = 100 * self.result.std_error
-        top = max(20.0, 10 * math.ceil(sigma / 10 * 1.1))
-        value = round(sigma, 3)
-        colors = [(5 / top, "#2ca02c"), (1, "#d62728")]
+        top = max(20.0, 10 * math.ceil(sigma / 10 * 1.1))  # the threshold stays visible, the value on the scale
+        scale = {"bounds": (0, top), "colors": [(5 / top, "#2ca02c"), (1, "#d62728")]}
         # The value is checked against the bounds in force: widen them first, narrow them last.
         if top > self._gauge.bounds[1]:
-            self._gauge.bounds = (0, top)
-            self._gauge.param.update(value=value, colors=colors)
-        else:
-            self._gauge.param.update(value=value, colors=colors)
-            self._gauge.bounds = (0, top)
+            self._gauge.param.update(scale)
+        self._gauge.value = round(sigma, 2)
+        if top < self._gauge.bounds[1]:
+            self._gauge.param.update(scale)
         self._max_error.value = round(100 * self.result.max_error, 2)
+        kind, text = verdict(self.result)
+        self._verdict.param.update(object=text, alert_type=kind)
 
     @property
-    def gauge(self) -> pn.indicators.Dial:
+    def gauge(self) -> pn.indicators.Gauge:
         return self._gauge
 
     @property
     def max_error_indicator(self) -> pn.indicators.Number:
         return self._max_error
 
-    @param.depends("result")
-    def verdict_view(self):
-        kind, text = verdict(self.result)
-        return pn.pane.Alert(text, alert_type=kind, sizing_mode="stretch_width", margin=(0, 10))
+    @property
+    def verdict_pane(self) -> pn.pane.Alert:
+        return self._verdict
 
-    @param.depends("status")
-    def status_view(self):
-        return pn.pane.Alert(self.status, alert_type="warning", visible=bool(self.status),
-                             sizing_mode="stretch_width")  # fmt: skip
+    @property
+    def status_pane(self) -> pn.pane.Alert:
+        return self._status
+
+    @param.depends("status", watch=True)
+    def _show_status(self):
+        self._status.param.update(object=self.status, visible=bool(self.status))
 
     @param.depends("bridge_preset")
     def bridge_note(self):
@@ -296,7 +337,7 @@ class Explorer(pn.viewable.Viewer):
         return hv.DynamicMap(builder, streams=[self._pipe])
 
     def _inputs(self):
-        sliders = {name: {"type": pn.widgets.FloatSlider, "throttled": True} for name in NONDIMENSIONAL}
+        sliders = {name: {"type": PromptSlider, "throttled": True} for name in NONDIMENSIONAL}
         nondimensional = pn.Param(self.param, parameters=list(NONDIMENSIONAL), widgets=sliders, show_name=False)
         hints = pn.pane.Markdown(
             "Paper's studied ranges: " + "; ".join(f"{name} {_studied(name)[14:]}" for name in NONDIMENSIONAL),
@@ -319,11 +360,11 @@ class Explorer(pn.viewable.Viewer):
         return pn.Column(presets, self.bridge_note, tabs, advanced, sizing_mode="stretch_width")
 
     def _outputs(self):
-        indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self.verdict_view,
+        indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,
                             sizing_mode="stretch_width")  # fmt: skip
         return pn.Column(
             pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"),
-            self.status_view,
+            self._status,
             indicators,
             self.plot(plots.deflection),
             pn.Row(self.plot(plots.error), self.plot(plots.loads), sizing_mode="stretch_width"),

@@ -61,14 +61,11 @@ def error(data: dict) -> hv.Overlay:
     """ε(t) in percent, with the ±5 % band."""
     x, x_dim = _x(data)
     limit = 100 * THRESHOLD
-    band = hv.HSpan(-limit, limit).opts(color="#2ca02c", alpha=0.12, line_alpha=0)
-    bounds = hv.HLine(limit).opts(color="#2ca02c", line_dash="dotted") * hv.HLine(-limit).opts(
-        color="#2ca02c", line_dash="dotted"
-    )
+    band = hv.HSpan(-limit, limit).opts(color="#2ca02c", alpha=0.15, line_color="#2ca02c", line_dash="dotted")
     curve = hv.Curve((x, data["error_percent"]), x_dim, hv.Dimension("eps", label="error ε (% of y_st)")).opts(
         color=COLORS["coupled"], line_width=2, tools=["hover"]
     )
-    return (band * bounds * curve).opts(
+    return (band * curve).opts(
         hv.opts.Overlay(responsive=True, height=240, title="Error ε(t) = (y − y_in) / y_st", framewise=True,
                         xlabel=x_dim.label, ylabel="ε (% of y_st)")
     )  # fmt: skip
@@ -109,7 +106,6 @@ def convergence(data: dict) -> hv.Overlay:
         )
     title = f"Convergence: {len(residuals)} iterations"
     return (
-        hv.Curve((iterations, residuals), *dims).opts(color="#9467bd", line_width=2)
-        * hv.Scatter((iterations, residuals), *dims).opts(color="#9467bd", size=6, tools=["hover"])
+        hv.Curve((iterations, residuals), *dims).opts(color="#9467bd", line_width=2, tools=["hover"])
         * hv.HLine(data["tol"]).opts(color="black", line_dash="dashed")
     ).opts(hv.opts.Overlay(responsive=True, height=220, title=title, logy=True, framewise=True))

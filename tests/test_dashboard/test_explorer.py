@@ -28,12 +28,12 @@ def curve(app, builder, label):
 def test_default_view_shows_the_papers_fig4_case(app):
     expected = simulate(Case())
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
-    assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=1e-3)
+    assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=0.005)
     assert app.max_error_indicator.value == pytest.approx(100 * expected.max_error, abs=0.01)
     coupled = curve(app, plots.deflection, "coupled vehicle")
     np.testing.assert_allclose(coupled.dimension_values(1), expected.y_coupled)
     np.testing.assert_allclose(coupled.dimension_values(0), expected.t)
-    text = app.verdict_view().object
+    text = app.verdict_pane.object
     assert "Interaction matters here" in text and "5.18 %" in text
     assert "guideline says interaction matters" in text
 
@@ -45,7 +45,7 @@ def test_moving_a_slider_changes_the_numbers_the_plot_and_the_gauge(app):
     after = curve(app, plots.deflection, "coupled vehicle").dimension_values(1)
     assert len(after) != len(before) or not np.allclose(after, before)
     np.testing.assert_allclose(after, expected.y_coupled)
-    assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=1e-3)
+    assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=0.005)
     assert app.speed == pytest.approx(expected.case.speed * 3.6)  # the physical panel follows
     error = curve(app, plots.error, "").dimension_values(1)
     np.testing.assert_allclose(error, 100 * expected.error)
@@ -57,8 +57,8 @@ def test_a_case_preset_applies(app):
     expected = simulate(Case(**CASES["Fig. 11: α = 0.20, step h_s = 10"]))
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
     assert app.gauge.bounds[1] > 100 * expected.std_error  # the dial widens for large errors
-    assert "lift off" in app.verdict_view().object
-    assert "guideline was not stated" in app.verdict_view().object
+    assert "lift off" in app.verdict_pane.object
+    assert "guideline was not stated" in app.verdict_pane.object
 
 
 def test_a_bridge_preset_keeps_the_truck(app):
@@ -86,7 +86,7 @@ def test_a_rejected_input_shows_its_message_and_keeps_the_last_result(app):
     app.speed = 1800.0  # km/h: α far beyond the sliders
     assert "alpha" in app.status and "outside the dashboard's range" in app.status
     assert app.result is good
-    assert app.status_view().visible
+    assert app.status_pane.visible
     app.speed = 91.67
     assert app.status == ""
 

@@ -1,13 +1,18 @@
-// What the page currently shows, read from BokehJS: a fingerprint of every data
-// source, and the gauge's readout (the Dial's label source holds its name, value and bounds).
+// What the page currently shows, read from BokehJS: a fingerprint of every plotted
+// data source, and the value on the σ_ε gauge (an ECharts model holding its option dict).
 () => {
   const sums = [];
   let gauge = null;
   for (const doc of window.Bokeh.documents) {
     for (const model of doc.all_models) {
       const data = model.data;
-      if (!data || typeof data !== "object" || typeof model.get_length !== "function") continue;
-      if (model.name === "label_source") gauge = data.text[1];
+      if (!data || typeof data !== "object") continue;
+      const series = data.series && data.series[0];
+      if (series && series.type === "gauge") {
+        gauge = series.data[0].value;
+        continue;
+      }
+      if (typeof model.get_length !== "function") continue;  // not a data source
       for (const [column, values] of Object.entries(data)) {
         if (!values || typeof values.length !== "number") continue;
         let sum = 0;

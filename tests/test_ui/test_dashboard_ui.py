@@ -14,12 +14,17 @@ def state(page):
     return page.evaluate(STATE_JS)
 
 
-def gauge_text(page) -> str:
+def gauge_value(page) -> float:
     return state(page)["gauge"]
 
 
-def wait_for_gauge(page, text: str, timeout=20_000):
-    page.wait_for_function(f"(text) => ({STATE_JS})().gauge === text", arg=text, timeout=timeout)
+def sigma_percent(case) -> float:
+    """What the gauge should read for ``case``: σ_ε in percent, to two decimals."""
+    return round(100 * simulate(case).std_error, 2)
+
+
+def wait_for_gauge(page, value: float, timeout=20_000):
+    page.wait_for_function(f"(value) => ({STATE_JS})().gauge === value", arg=value, timeout=timeout)
 
 
 def wait_until_changed(page, before: str, timeout=20_000):
@@ -43,10 +48,10 @@ def test_the_page_loads_with_every_widget_and_plot_and_nothing_else(served_app, 
     open_app(page, served_app)
     # six case sliders, the two dampings again in the physical tab, and the modes under Advanced
     expect(page.locator(".noUi-handle")).to_have_count(9)
-    assert page.locator("canvas").count() >= 5  # the dial and four plots
+    assert page.locator("canvas").count() >= 5  # the gauge and four plots
     expect(page.locator("body")).to_contain_text("Interaction matters here")
     expect(page.locator("body")).to_contain_text("Green & D. Cebon")
-    assert gauge_text(page) == f"{100 * simulate(Case()).std_error:.2f} %"
+    assert gauge_value(page) == sigma_percent(Case())
     assert off_machine(page.requests) == []
     assert page.console_errors == []
 
@@ -54,14 +59,14 @@ def test_the_page_loads_with_every_widget_and_plot_and_nothing_else(served_app, 
 def test_moving_a_slider_changes_the_plot_and_the_gauge(served_app, watched_page):
     page = watched_page
     open_app(page, served_app)
-    before, gauge_before = state(page)["fingerprint"], gauge_text(page)
+    before, gauge_before = state(page)["fingerprint"], gauge_value(page)
     handle = page.locator(".noUi-handle").first  # speed parameter α
     handle.focus()
     for _ in range(4):
         handle.press("ArrowRight")
     wait_until_changed(page, before)
-    wait_for_gauge(page, f"{100 * simulate(Case(alpha=0.12)).std_error:.2f} %")
-    assert gauge_text(page) != gauge_before
+    wait_for_gauge(page, sigma_percent(Case(alpha=0.12)))
+    assert gauge_value(page) != gauge_before
     assert page.console_errors == []
 
 
@@ -71,7 +76,7 @@ def test_a_preset_applies(served_app, watched_page):
     before = state(page)["fingerprint"]
     page.locator("select").first.select_option(label="Fig. 5: α = 0.2, smooth")
     wait_until_changed(page, before)
-    wait_for_gauge(page, f"{100 * simulate(Case(alpha=0.2)).std_error:.2f} %")
+    wait_for_gauge(page, sigma_percent(Case(alpha=0.2)))
     page.wait_for_function("() => window.location.search.includes('alpha=0.2&')", timeout=20_000)
     assert off_machine(page.requests) == [] and page.console_errors == []
 
@@ -79,5 +84,5 @@ def test_a_preset_applies(served_app, watched_page):
 def test_a_shared_link_reopens_the_case(served_app, watched_page):
     page = watched_page
     open_app(page, served_app + "?alpha=0.05&zeta_v=0.2&bump=10.0")
-    assert gauge_text(page) == f"{100 * simulate(Case(alpha=0.05, zeta_v=0.2, bump=10.0)).std_error:.2f} %"
+    assert gauge_value(page) == sigma_percent(Case(alpha=0.05, zeta_v=0.2, bump=10.0))
     expect(page.locator("body")).to_contain_text("lift off")
