@@ -149,3 +149,11 @@ def test_the_dashboard_holds_no_physics():
                 assert not any(name.startswith("core.") and name not in ("core.guideline",) for name in names), (
                     path.name
                 )
+
+
+def test_the_horizontal_axis_can_be_the_vehicle_position(app):
+    app.x_axis = "position"
+    coupled = curve(app, plots.deflection, "coupled vehicle")
+    assert coupled.kdims[0].label == "leading wheel position x/L"
+    np.testing.assert_allclose(coupled.dimension_values(0), app.result.x / app.result.crossing.bridge.span)
+    assert coupled.dimension_values(0)[-1] == pytest.approx(1.0)

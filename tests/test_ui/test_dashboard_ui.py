@@ -86,3 +86,30 @@ def test_a_shared_link_reopens_the_case(served_app, watched_page):
     open_app(page, served_app + "?alpha=0.05&zeta_v=0.2&bump=10.0")
     assert gauge_value(page) == sigma_percent(Case(alpha=0.05, zeta_v=0.2, bump=10.0))
     expect(page.locator("body")).to_contain_text("lift off")
+
+
+def test_vbi_serve_serves_the_dashboard(tmp_path):
+    import socket
+    import subprocess
+    import time
+    import urllib.request
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = subprocess.Popen(["vbi", "serve", "--port", str(port)], cwd=tmp_path, stdout=subprocess.PIPE, text=True)
+    try:
+        assert f"http://127.0.0.1:{port}/app" in server.stdout.readline()
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/app", timeout=5) as reply:
+                    assert reply.status == 200 and "VBI Explorer" in reply.read().decode()
+                    break
+            except OSError:
+                time.sleep(0.25)
+        else:
+            raise AssertionError("vbi serve did not answer within 60 s")
+    finally:
+        server.terminate()
+        server.wait(10)
