@@ -9,16 +9,17 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
-import os
+import math
+import shlex
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
 from .case import Case
+from .files import write_atomically
 from .guideline import THRESHOLD
 from .results import Result
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, simulate
@@ -55,6 +56,78 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
 
 
+BRIDGE_OPTIONS = {  # option: (help, default from the reference bridge)
+    "--span": ("reference span L (m)", Case().span),
+    "--mass-per-length": ("reference mass per length m (kg/m)", Case().mass_per_length),
+    "--bridge-frequency": ("reference first natural frequency f₁ (Hz)", Case().omega_1 / (2 * math.pi)),
+}
+
+
+def _add_case_options(parser: argparse.ArgumentParser) -> None:
+    """The options that define a case and how it is solved; shared by `run` and `report`."""
+    defaults = Case()
+    for option, (field, text) in CASE_OPTIONS.items():
+        parser.add_argument(
+            option, type=_number, default=getattr(defaults, field), help=f"{text} [default: %(default)g]"
+        )
+    for option, (text, default) in BRIDGE_OPTIONS.items():
+        parser.add_argument(option, type=_number, default=default, help=f"{text} [default: %(default).6g]")
+    parser.add_argument(
+        "--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20 [default: %(default)s]"
+    )
+    parser.add_argument("--method", choices=METHODS, default="iterative", help="coupling route [default: %(default)s]")
+    parser.add_argument(
+        "--tol",
+        type=_number,
+        default=DEFAULT_TOL,
+        help="iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: %(default)g]",
+    )
+    parser.add_argument(
+        "--update", choices=("average", "anderson"), default="average", help="iteration update [default: %(default)s]"
+    )
+    parser.add_argument(
+        "--max-iterations",
+        type=_integer,
+        default=DEFAULT_MAX_ITERATIONS,
+        help="iteration cap, 1–10000 [default: %(default)s]",
+    )
+
+
+def case_from_args(args) -> Case:
+    """The Case the parsed options describe (raises ValueError for bad values)."""
+    frequency = args.bridge_frequency
+    if not (math.isfinite(frequency) and frequency > 0):
+        raise ValueError(f"bridge_frequency = {frequency:g} is out of range; expected a finite number > 0")
+    return Case(
+        **{field: getattr(args, field) for field, _ in CASE_OPTIONS.values()},
+        modes=args.modes,
+        span=args.span,
+        mass_per_length=args.mass_per_length,
+        omega_1=2 * math.pi * frequency,
+    )
+
+
+def case_command(case: Case, args: dict) -> list[str]:
+    """Command-line words that reproduce ``case`` and the solver settings in ``args``."""
+    words = []
+    for option, (field, _) in CASE_OPTIONS.items():
+        words += [option, repr(getattr(case, field))]
+    words += ["--span", repr(case.span), "--mass-per-length", repr(case.mass_per_length)]
+    words += ["--bridge-frequency", repr(case.omega_1 / (2 * math.pi)), "--modes", str(case.modes)]
+    for option in ("method", "tol", "update", "max_iterations"):
+        if option in args:
+            words += ["--" + option.replace("_", "-"), str(args[option])]
+    return words
+
+
+def report_command(case: Case, solver: dict, title: str, notes: str, out: str) -> str:
+    """The exact `vbi report` command that regenerates a report, quoted for a POSIX shell."""
+    words = ["vbi", "report", *case_command(case, solver), "--title", title]
+    if notes:
+        words += ["--notes", notes]
+    return shlex.join([*words, "--out", out])
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="vbi",
@@ -70,28 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
         "paper's Fig. 4 case on the Pirton Lane bridge) and report σ_ε and max|ε|.",
         epilog="Exit status: 0 success, 2 invalid input or unwritable --csv, 3 iteration did not converge.",
     )
-    defaults = Case()
-    for option, (field, text) in CASE_OPTIONS.items():
-        run.add_argument(option, type=_number, default=getattr(defaults, field), help=f"{text} [default: %(default)g]")
-    run.add_argument(
-        "--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20 [default: %(default)s]"
-    )
-    run.add_argument("--method", choices=METHODS, default="iterative", help="coupling route [default: %(default)s]")
-    run.add_argument(
-        "--tol",
-        type=_number,
-        default=DEFAULT_TOL,
-        help="iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: %(default)g]",
-    )
-    run.add_argument(
-        "--update", choices=("average", "anderson"), default="average", help="iteration update [default: %(default)s]"
-    )
-    run.add_argument(
-        "--max-iterations",
-        type=_integer,
-        default=DEFAULT_MAX_ITERATIONS,
-        help="iteration cap, 1–10000 [default: %(default)s]",
-    )
+    _add_case_options(run)
     run.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     run.add_argument(
         "--csv",
@@ -100,6 +152,17 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the time histories: t (s), x (m), y_constant_force, y_initial, y_coupled, error "
         "(all ÷ y_st), P_initial and P_coupled (N)",
     )
+    report = commands.add_parser(
+        "report",
+        help="write a self-contained HTML report of one case",
+        description="Simulate a case and write a single HTML file that opens offline, with interactive plots.",
+        epilog="Exit status: 0 success, 2 invalid input or unwritable --out, 3 iteration did not converge "
+        "(no report is written).",
+    )
+    _add_case_options(report)
+    report.add_argument("--title", default="VBI Explorer report", help="report title (shown as text)")
+    report.add_argument("--notes", default="", help="notes to include (shown as text)")
+    report.add_argument("--out", type=Path, required=True, metavar="PATH.html", help="where to write the report")
     serve = commands.add_parser(
         "serve",
         help="start the interactive dashboard",
@@ -133,16 +196,12 @@ def _serve(args) -> int:
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
     """Write columns to ``path`` atomically: nothing is left behind on failure."""
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(",".join(columns) + "\n")
-            np.savetxt(stream, np.column_stack(list(columns.values())), delimiter=",", fmt="%.10g")
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+
+    def write(stream):
+        stream.write(",".join(columns) + "\n")
+        np.savetxt(stream, np.column_stack(list(columns.values())), delimiter=",", fmt="%.10g")
+
+    write_atomically(path, write)
 
 
 def _percent(value: float) -> str:
@@ -179,9 +238,29 @@ def format_summary(result: Result) -> str:
     return "\n".join(lines)
 
 
+def _simulate(args) -> Result:
+    case = case_from_args(args)
+    return simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update)
+
+
+def _report(args) -> int:
+    from dashboard.report import render_report, write_report  # Bokeh is needed here only
+
+    result = _simulate(args)
+    if not result.converged:
+        print(f"vbi report: error: the coupling iteration {result.message}; no report written "
+              "(try --method monolithic or a larger --max-iterations)", file=sys.stderr)  # fmt: skip
+        return EXIT_NOT_CONVERGED
+    solver = {name: getattr(args, name) for name in ("method", "tol", "update", "max_iterations")}
+    command = report_command(result.case, solver, args.title, args.notes, str(args.out))
+    html = render_report(result, title=args.title, notes=args.notes, command=command)
+    write_report(args.out, html)
+    print(f"wrote {args.out} ({len(html.encode()) / 1e6:.1f} MB)")
+    return 0
+
+
 def _run(args) -> int:
-    case = Case(**{field: getattr(args, field) for field, _ in CASE_OPTIONS.values()}, modes=args.modes)
-    result = simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update)
+    result = _simulate(args)
     if args.csv is not None:
         write_csv(args.csv, result.histories())
     if args.json:
@@ -195,9 +274,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return _serve(args) if args.command == "serve" else _run(args)
+        return {"serve": _serve, "report": _report, "run": _run}[args.command](args)
     except ValueError as error:
         print(f"vbi {args.command}: error: {error}", file=sys.stderr)
     except OSError as error:
-        print(f"vbi {args.command}: error: cannot write {args.csv}: {error.strerror or error}", file=sys.stderr)
+        target = args.out if args.command == "report" else args.csv
+        print(f"vbi {args.command}: error: cannot write {target}: {error.strerror or error}", file=sys.stderr)
     return EXIT_INPUT

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import io
 import math
 from contextlib import ExitStack, contextmanager
 
@@ -11,6 +12,7 @@ import panel as pn
 import param
 
 from core import Case, __version__
+from core.cli import report_command
 from core.guideline import STUDIED_RANGES
 
 from . import plots
@@ -105,6 +107,9 @@ class Explorer(pn.viewable.Viewer):
     speed = param.Number(91.67, bounds=(0.5, 2000.0), step=1.0, label="Speed V (km/h)")
     step_height = param.Number(0.0, bounds=(0.0, 2000.0), step=1.0, label="Step height at entry H_s (mm)")
 
+    report_title = param.String(default="VBI Explorer report", label="Report title")
+    report_notes = param.String(default="", label="Notes for the report")
+
     result = param.Parameter(default=None, precedence=-1, doc="The last result that solved and converged.")
     status = param.String(default="", precedence=-1, doc="Why the inputs on screen are not the result shown.")
 
@@ -128,6 +133,10 @@ class Explorer(pn.viewable.Viewer):
         )
         self._verdict = pn.pane.Alert("", alert_type="success", sizing_mode="stretch_width", margin=(0, 10))
         self._status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
+        self._download = pn.widgets.FileDownload(
+            callback=self.report_file, filename="vbi-report.html", label="Export report", button_type="primary",
+            sizing_mode="stretch_width",
+        )  # fmt: skip
         ignored = self.apply_query(location.query_params) if location is not None else []
         self._sync_physical()
         self._solve()
@@ -287,6 +296,25 @@ class Explorer(pn.viewable.Viewer):
     def _publish_query(self, *events):
         self._location.update_query(**self.query())
 
+    # -- the report -----------------------------------------------------------------------
+    def report_html(self) -> str:
+        """The self-contained HTML report of the case on screen (the last good result)."""
+        from .report import render_report  # builds states for the γ slider: only on demand
+
+        solver = {"method": self.result.method}
+        if self.result.tol is not None:
+            solver["tol"] = self.result.tol
+        command = report_command(self.result.case, solver, self.report_title, self.report_notes, "vbi-report.html")
+        return render_report(self.result, title=self.report_title, notes=self.report_notes, command=command)
+
+    def report_file(self) -> io.BytesIO | None:
+        """The report as a download; on failure, a message in the page instead of a file."""
+        try:
+            return io.BytesIO(self.report_html().encode("utf-8"))
+        except Exception as error:  # a report must never break the session
+            self.status = f"The report could not be written: {error}"
+            return None
+
     # -- views ----------------------------------------------------------------------------
     @param.depends("result", "x_axis", watch=True)
     def _redraw(self):
@@ -357,7 +385,13 @@ class Explorer(pn.viewable.Viewer):
         )  # fmt: skip
         presets = pn.Param(self.param, parameters=["case_preset", "bridge_preset"], show_name=False)
         tabs = pn.Tabs(("Non-dimensional", pn.Column(nondimensional, hints)), ("Physical units", physical))
-        return pn.Column(presets, self.bridge_note, tabs, advanced, sizing_mode="stretch_width")
+        report = pn.Card(
+            pn.Param(self.param, parameters=["report_title", "report_notes"], show_name=False,
+                     widgets={"report_notes": pn.widgets.TextAreaInput}),
+            self._download,
+            title="Report", collapsed=False, sizing_mode="stretch_width",
+        )  # fmt: skip
+        return pn.Column(presets, self.bridge_note, tabs, advanced, report, sizing_mode="stretch_width")
 
     def _outputs(self):
         indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,

@@ -52,7 +52,7 @@ def deflection(data: dict) -> hv.Overlay:
     ]
     return hv.Overlay(curves).opts(
         hv.opts.Curve(line_width=2, tools=["hover"]),
-        hv.opts.Overlay(invert_yaxis=True, legend_position="top_left", responsive=True, height=320,
+        hv.opts.Overlay(invert_yaxis=True, legend_position="bottom_left", responsive=True, height=320,
                         title="Midspan deflection", framewise=True),
     )  # fmt: skip
 

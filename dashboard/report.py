@@ -1,0 +1,265 @@
+"""Self-contained HTML reports: one file that opens offline, years from now.
+
+Built from plain Bokeh output with BokehJS inlined, not from a Panel template,
+whose static export still points at a CDN. User text is escaped. The plots
+keep pan, zoom and hover; a slider over the frequency ratio γ swaps between
+states computed when the report is written.
+"""
+
+from __future__ import annotations
+
+import html
+import re
+from datetime import datetime, timezone
+
+import holoviews as hv
+import numpy as np
+from bokeh.embed import components
+from bokeh.embed.bundle import bundle_for_objs_and_resources
+from bokeh.layouts import column
+from bokeh.models import ColumnDataSource, CustomJS, Div, Slider
+from bokeh.plotting import figure
+from bokeh.resources import Resources
+
+from core import __version__, simulate
+from core.files import write_atomically
+
+from . import plots
+from .verdict import verdict
+
+RESOURCES = Resources(mode="inline")  # BokehJS inlined; the bundler drops the parts nothing here uses
+SCRIPT_BODY = re.compile(r"(<script\b[^>]*>).*?(</script>)", re.IGNORECASE | re.DOTALL)
+EXTERNAL = re.compile(r"<(?:script|link|img|iframe)\b[^>]*\b(?:src|href)\s*=", re.IGNORECASE)
+SWAP_JS = """
+const s = states[Math.round((cb_obj.value - start) / 0.125)];
+source.data = {x: s.x, y_initial: s.y_initial, y_coupled: s.y_coupled};
+const note = s.converged ? "" : " (iteration did not converge)";
+label.text = `γ = ${cb_obj.value.toFixed(3)}: σ_ε = ${s.sigma.toFixed(2)} %, max|ε| = ${s.max.toFixed(1)} %${note}`;
+"""
+GAMMA_STATES = np.round(np.arange(0.25, 2.5001, 0.125), 3)  # the slider's precomputed states
+
+CITATION = (
+    "M. F. Green and D. Cebon, “Dynamic interaction between heavy vehicles and highway bridges”, "
+    "<i>Computers &amp; Structures</i> 62(2), 253–264, 1997."
+)
+METHOD = """
+<p>The bridge is a sum of vibration modes. Its response to the moving wheel loads is the convolution of
+each mode's impulse response with its modal force, evaluated by FFT. The vehicle is a linear
+lumped-parameter model driven by the road surface under its tyres less the bridge deflection there. The
+<b>iterative</b> route is the paper's scheme: drive the vehicle over the deflected road, recompute the
+deflection, average, and repeat until the relative change falls below the tolerance. The
+<b>monolithic</b> route integrates all the coupled equations at once with the fourth-order
+Gauss–Legendre method. The error of ignoring interaction is
+ε(t) = (y − y<sub>in</sub>) / y<sub>st</sub> at midspan over the crossing, where y<sub>in</sub> is the
+response to the wheel loads the vehicle would exert on a rigid road. Interaction is deemed important when
+its standard deviation σ<sub>ε</sub> exceeds 5 %.</p>
+"""
+
+STYLE = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 2rem auto;
+       max-width: 1100px; padding: 0 1rem; color: #1b1b1b; line-height: 1.45; }
+h1 { margin-bottom: 0.2rem; } h2 { border-bottom: 1px solid #ddd; padding-bottom: 0.2rem; margin-top: 2rem; }
+.meta { color: #555; margin-top: 0; }
+.notes { white-space: pre-wrap; background: #f6f6f6; padding: 0.8rem 1rem; border-radius: 4px; }
+.verdict { padding: 0.8rem 1rem; border-radius: 4px; border: 1px solid; }
+.verdict.danger { background: #fbe4e4; border-color: #d62728; }
+.verdict.success { background: #e5f5e5; border-color: #2ca02c; }
+.verdict.warning { background: #fff3d6; border-color: #e0a100; }
+.numbers { font-size: 1.4rem; margin: 0.3rem 0 0.6rem; }
+table { border-collapse: collapse; margin-right: 2rem; display: inline-table; vertical-align: top; }
+td, th { padding: 0.2rem 0.8rem 0.2rem 0; text-align: left; border-bottom: 1px solid #eee; }
+pre { background: #f6f6f6; padding: 0.8rem; overflow-x: auto; white-space: pre-wrap; word-break: break-all; }
+"""
+
+
+def _figure(element) -> figure:
+    model = hv.render(element, backend="bokeh")
+    model.sizing_mode = "stretch_width"
+    return model
+
+
+def _gamma_explorer(result) -> tuple[column, list[float]]:
+    """Deflection and σ_ε for other frequency ratios, precomputed, behind a Bokeh slider."""
+    case = result.case
+    states = []
+    for gamma in GAMMA_STATES:
+        other = simulate(case.replace(gamma=float(gamma)), method=result.method, tol=result.tol or 1e-4)
+        states.append({
+            "x": other.t.tolist(),
+            "y_initial": other.y_initial.tolist(),
+            "y_coupled": other.y_coupled.tolist(),
+            "sigma": 100 * other.std_error,
+            "max": 100 * other.max_error,
+            "converged": other.converged,
+        })  # fmt: skip
+    start = int(np.argmin(np.abs(GAMMA_STATES - case.gamma)))
+    first = states[start]
+    source = ColumnDataSource({key: first[key] for key in ("x", "y_initial", "y_coupled")})
+    plot = figure(
+        height=300,
+        sizing_mode="stretch_width",
+        title="Midspan deflection for another frequency ratio",
+        x_axis_label="time t (s)",
+        y_axis_label="y / y_st (down)",
+        tools="pan,wheel_zoom,box_zoom,reset,hover",
+    )
+    plot.y_range.flipped = True
+    plot.line(
+        "x", "y_initial", source=source, color=plots.COLORS["initial"], line_width=2, legend_label="initial loads"
+    )
+    plot.line("x", "y_coupled", source=source, color=plots.COLORS["coupled"], line_width=2, legend_label="coupled")
+    plot.legend.location = "bottom_left"
+    slider = Slider(
+        start=float(GAMMA_STATES[0]),
+        end=float(GAMMA_STATES[-1]),
+        step=0.125,
+        value=float(GAMMA_STATES[start]),
+        title="frequency ratio γ",
+        sizing_mode="stretch_width",
+    )
+    label = Div(text=_state_label(GAMMA_STATES[start], first))
+    swap = CustomJS(args=dict(source=source, label=label, states=states, start=float(GAMMA_STATES[0])), code=SWAP_JS)
+    slider.js_on_change("value", swap)
+    return column(slider, label, plot, sizing_mode="stretch_width"), [s["sigma"] for s in states]
+
+
+def _state_label(gamma: float, state: dict) -> str:
+    return f"γ = {gamma:.3f}: σ_ε = {state['sigma']:.2f} %, max|ε| = {state['max']:.1f} %"
+
+
+def _rows(values: dict) -> str:
+    return "".join(
+        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(_format(v))}</td></tr>" for k, v in values.items()
+    )
+
+
+def _format(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def render_report(result, *, title: str, notes: str = "", command: str = "", now: datetime | None = None) -> str:
+    """The whole report for a converged ``result`` of a non-dimensional case, as an HTML string."""
+    if result.case is None:
+        raise ValueError("a report needs a result of a Case (core.simulate)")
+    case, guide = result.case, result.guideline
+    frame = plots.frame(result, "time")
+    figures = {
+        "deflection": _figure(plots.deflection(frame)),
+        "error": _figure(plots.error(frame)),
+        "loads": _figure(plots.loads(frame)),
+        "convergence": _figure(plots.convergence(frame)),
+    }
+    explorer, _ = _gamma_explorer(result)
+    models = {**figures, "gamma": explorer}
+    bundle = bundle_for_objs_and_resources(list(models.values()), RESOURCES)
+    # Bokeh lists the external files of every imported model class, Panel's among them;
+    # the report inlines all it needs and must fetch nothing.
+    bundle.js_files.clear()
+    bundle.css_files.clear()
+    resources = "\n".join(bundle)
+    script, divs = components(models)
+    kind, verdict_markdown = verdict(result)
+    now = now or datetime.now(timezone.utc)
+    physical = case.physical()
+    physical_rows = {
+        "span L (m)": physical["span_m"],
+        "mass per length m (kg/m)": physical["mass_per_length_kg_per_m"],
+        "first frequency f₁ (Hz)": physical["bridge_frequency_hz"],
+        "vehicle mass m_v (kg)": physical["vehicle_mass_kg"],
+        "body-bounce frequency f_v (Hz)": physical["vehicle_frequency_hz"],
+        "speed V (m/s)": physical["speed_m_per_s"],
+        "speed V (km/h)": physical["speed_km_per_h"],
+        "step height H_s (mm)": 1000 * physical["step_height_m"],
+        "static deflection y_st (mm)": 1000 * physical["static_deflection_m"],
+        "crossing time T_v (s)": physical["crossing_time_s"],
+    }
+    nondimensional_rows = {
+        "speed parameter α": case.alpha, "frequency ratio γ": case.gamma, "mass ratio κ": case.kappa,
+        "vehicle damping ζ_v": case.zeta_v, "bridge damping ζ_b": case.zeta_b, "step height h_s": case.bump,
+        "bridge modes": case.modes,
+    }  # fmt: skip
+    solver_rows = {
+        "method": result.method,
+        "tolerance": result.tol if result.tol is not None else "— (direct solve)",
+        "converged": "yes" if result.converged else "NO",
+        "iterations": result.iterations,
+        "final residual": result.residuals[-1] if result.residuals else "—",
+        "outcome": result.message,
+        "time samples": len(result.t),
+        "time step (s)": float(result.t[1] - result.t[0]),
+    }
+    verdict_html = "".join(f"<p>{_inline_markdown(part)}</p>" for part in verdict_markdown.split("\n\n") if part)
+    sigma, biggest = 100 * result.std_error, 100 * result.max_error
+    notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
+    written = now.strftime("%Y-%m-%d %H:%M UTC")
+    ranges = "all parameters inside" if guide.in_studied_range else html.escape("; ".join(guide.outside))
+    return _check_self_contained(f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="generator" content="VBI Explorer {__version__}">
+<title>{html.escape(title)}</title>
+<style>{STYLE}</style>
+{resources}
+{script}
+</head>
+<body>
+<header>
+<h1>{html.escape(title)}</h1>
+<p class="meta">VBI Explorer {__version__} · written {written} · {html.escape(result.method)} solve</p>
+</header>
+{notes_html}
+<section class="verdict {kind}">
+<p class="numbers">σ<sub>ε</sub> = {sigma:.2f} % · max|ε| = {biggest:.1f} %</p>
+{verdict_html}
+<p>Paper's studied ranges: {ranges}.</p>
+</section>
+<h2>Inputs</h2>
+<table><caption>Non-dimensional</caption>{_rows(nondimensional_rows)}</table>
+<table><caption>Physical (SI)</caption>{_rows(physical_rows)}</table>
+<h2>Midspan deflection</h2>
+<p>Drawn downward, as in the paper: under constant moving forces, under the initial wheel loads (the vehicle
+on a rigid road) and with the coupled vehicle.</p>
+{divs["deflection"]}
+<h2>Error of ignoring interaction</h2>
+{divs["error"]}
+<h2>Wheel load</h2>
+{divs["loads"]}
+<h2>Solver and convergence</h2>
+<table>{_rows(solver_rows)}</table>
+{divs["convergence"]}
+<h2>Other frequency ratios</h2>
+<p>Precomputed when this report was written: the same case with γ from {GAMMA_STATES[0]:g} to
+{GAMMA_STATES[-1]:g}.</p>
+{divs["gamma"]}
+<h2>Method</h2>
+{METHOD}
+<p>Reference: {CITATION}</p>
+<h2>Reproduce this report</h2>
+<pre id="command">{html.escape(command)}</pre>
+</body>
+</html>
+""")
+
+
+def _check_self_contained(page: str) -> str:
+    """Refuse a page that would fetch anything: no src or href on any tag, script bodies aside."""
+    markup = SCRIPT_BODY.sub(r"\1\2", page)
+    found = EXTERNAL.search(markup)
+    if found:
+        raise RuntimeError(f"the report would load an external file: {markup[found.start() : found.start() + 120]!r}")
+    return page
+
+
+def _inline_markdown(text: str) -> str:
+    """The verdict's Markdown (only **bold**) as escaped HTML."""
+    escaped = html.escape(text)
+    parts = escaped.split("**")
+    return "".join(f"<b>{part}</b>" if index % 2 else part for index, part in enumerate(parts))
+
+
+def write_report(path, html_text: str) -> None:
+    """Write the report atomically: an existing file is replaced only on success."""
+    write_atomically(path, lambda stream: stream.write(html_text))

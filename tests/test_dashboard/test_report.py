@@ -1,0 +1,118 @@
+"""Static HTML reports: content, safety, self-containment and atomic writing."""
+
+import html
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from core import Case, __version__, simulate
+from core.cli import main
+from dashboard.explorer import Explorer
+from dashboard.report import _check_self_contained, render_report
+
+XSS = "<script>alert(1)</script>"
+CASES = {"smooth": Case(), "bump": Case(alpha=0.05, zeta_v=0.2, bump=10.0)}
+
+
+def report_of(case, **options):
+    return render_report(simulate(case), title=options.get("title", "t"), notes=options.get("notes", ""),
+                         command=options.get("command", "vbi report"))  # fmt: skip
+
+
+@pytest.mark.parametrize("case", CASES.values(), ids=CASES.keys())
+def test_the_report_says_what_was_computed(case):
+    result = simulate(case)
+    page = report_of(case)
+    assert f"VBI Explorer {__version__}" in page
+    assert re.search(r"written \d{4}-\d\d-\d\d \d\d:\d\d UTC", page)
+    assert f"σ<sub>ε</sub> = {100 * result.std_error:.2f} %" in page
+    assert f"max|ε| = {100 * result.max_error:.1f} %" in page
+    assert ("Interaction matters here" if result.interaction_important else "can be ignored") in page
+    assert "guideline says interaction" in page
+    for label, value in [
+        ("speed parameter α", case.alpha),
+        ("mass ratio κ", case.kappa),
+        ("step height h_s", case.bump),
+    ]:
+        assert f"<th>{label}</th><td>{value:.6g}</td>" in page
+    assert f"<th>vehicle mass m_v (kg)</th><td>{case.vehicle_mass:.6g}</td>" in page
+    assert f"<th>iterations</th><td>{result.iterations}</td>" in page
+    assert "Computers &amp; Structures" in page and "Green and D. Cebon" in page
+    assert len(page.encode()) < 10e6
+
+
+def test_the_bump_report_warns_of_lift_off_and_scope():
+    page = report_of(CASES["bump"])
+    assert "lift off" in page and "guideline was not stated" in page
+
+
+def test_user_text_is_escaped():
+    page = report_of(Case(), title=XSS, notes=f"{XSS}\nsecond line", command=f"vbi report --title {shlex.quote(XSS)}")
+    assert XSS not in page
+    assert f"<h1>{html.escape(XSS)}</h1>" in page and f"<title>{html.escape(XSS)}</title>" in page
+    assert html.escape(f"{XSS}\nsecond line") in page
+
+
+def test_the_report_fetches_nothing():
+    page = report_of(Case())
+    assert _check_self_contained(page) is page
+    for outside in ['<script src="https://cdn.example/x.js"></script>', '<link rel="stylesheet" href="a.css">']:
+        with pytest.raises(RuntimeError, match="external"):
+            _check_self_contained(page.replace("</head>", outside + "</head>"))
+
+
+def test_vbi_report_writes_a_file_whose_command_regenerates_it(tmp_path, capsys):
+    first = tmp_path / "first.html"
+    assert (
+        main(["report", "--kappa", "0.16", "--gamma", "0.8", "--title", "Deck A", "--notes", "n", "--out", str(first)])
+        == 0
+    )
+    page = first.read_text()
+    command = html.unescape(re.search(r"<pre id=\"command\">(.*?)</pre>", page, re.S).group(1))
+    words = shlex.split(command)
+    assert words[:2] == ["vbi", "report"] and words[-1] == str(first)
+    second = tmp_path / "second.html"
+    assert main([*words[1:-1], str(second)]) == 0
+    sigma = re.compile(r"σ<sub>ε</sub> = [0-9.]+ %")
+    assert sigma.search(second.read_text()).group() == sigma.search(page).group()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["first.html", "second.html"]
+
+
+def test_an_unwritable_path_is_a_clean_error_and_leaves_nothing(tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    assert main(["report", "--out", str(blocker / "report.html")]) == 2
+    assert "cannot write" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file"]
+
+
+def test_a_rejected_input_leaves_the_existing_report(tmp_path, capsys):
+    existing = tmp_path / "report.html"
+    existing.write_text("previous report")
+    assert main(["report", "--kappa", "0", "--out", str(existing)]) == 2
+    assert "kappa = 0 is out of range" in capsys.readouterr().err
+    assert main(["report", "--kappa", "3", "--max-iterations", "2", "--out", str(existing)]) == 3
+    assert "did not converge" in capsys.readouterr().err
+    assert existing.read_text() == "previous report"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.html"]
+
+
+def test_the_dashboard_exports_the_case_on_screen():
+    app = Explorer()
+    app.param.update(alpha=0.15, report_title=XSS, report_notes="lecture 4")
+    page = app.report_file().getvalue().decode()
+    assert XSS not in page and html.escape(XSS) in page and "lecture 4" in page
+    assert "<th>speed parameter α</th><td>0.15</td>" in page
+    assert "--alpha 0.15" in html.unescape(page)
+
+
+def test_a_failing_export_is_a_message_not_a_crash(monkeypatch):
+    app = Explorer()
+    monkeypatch.setattr(Explorer, "report_html", lambda self: (_ for _ in ()).throw(RuntimeError("disk on fire")))
+    assert app.report_file() is None
+    assert "report could not be written: disk on fire" in app.status
+    assert Path  # the session goes on
+    app.alpha = 0.12
+    assert app.result.case.alpha == 0.12
