@@ -13,6 +13,7 @@ import math
 import shlex
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,7 @@ from .results import Result
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, simulate
 
 EXIT_INPUT, EXIT_NOT_CONVERGED = 2, 3
+CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
 CASE_OPTIONS = {  # option: (Case field, help)
     "--alpha": ("alpha", "speed parameter α = πV/(ω₁L); 0 < α ≤ 2 (paper: 0.05–0.20)"),
     "--gamma": ("gamma", "frequency ratio γ = ω_v/ω₁; 0 < γ ≤ 10 (paper: 0.5–2)"),
@@ -152,6 +154,28 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the time histories: t (s), x (m), y_constant_force, y_initial, y_coupled, error "
         "(all ÷ y_st), P_initial and P_coupled (N)",
     )
+    study = commands.add_parser(
+        "sweep",
+        help="solve a grid of cases and tabulate σ_ε and max|ε|",
+        description="Solve the cartesian product of the given values with the paper's iteration. Each of "
+        "--alpha … --bump takes a value, a comma list (0.05,0.1,0.2) or a range START:STOP:COUNT.",
+        epilog="Example: vbi sweep --alpha 0.05,0.1,0.15,0.2 --gamma 0.25:2.0:71 --csv fig6.csv",
+    )
+    defaults = Case()
+    for option, (field, text) in CASE_OPTIONS.items():
+        study.add_argument(option, default=repr(getattr(defaults, field)), metavar="VALUES",
+                           help=f"{text} [default: %(default)s]")  # fmt: skip
+    study.add_argument("--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20")
+    study.add_argument("--tol", type=_number, default=DEFAULT_TOL, help="iteration tolerance [default: %(default)g]")
+    study.add_argument("--csv", type=Path, metavar="PATH", help="write the table (one row per case)")
+
+    figures = commands.add_parser(
+        "figures",
+        help="regenerate the paper's parametric study (Figs 6–10) as CSV and HTML",
+        description="σ_ε (and for Fig. 6 max|ε|) against γ, in families, as in the paper's Figs 6–10.",
+    )
+    figures.add_argument("--out", type=Path, required=True, metavar="DIR", help="folder to write into")
+
     report = commands.add_parser(
         "report",
         help="write a self-contained HTML report of one case",
@@ -259,6 +283,71 @@ def _report(args) -> int:
     return 0
 
 
+def _progress_bar(stream):
+    """A one-line progress bar for a terminal, or nothing when the output is piped."""
+    if not stream.isatty():
+        return None
+
+    def show(done: int, total: int) -> None:
+        filled = round(30 * done / total)
+        stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} cases")
+        if done == total:
+            stream.write("\n")
+        stream.flush()
+
+    return show
+
+
+def _sweep(args) -> int:
+    from .sweep import parse_values, sweep
+
+    values = {field: parse_values(option, getattr(args, field)) for option, (field, _) in CASE_OPTIONS.items()}
+    base = Case(**{name: float(column[0]) for name, column in values.items()}, modes=args.modes)
+    for name, column in values.items():  # every value is checked before any is solved
+        for value in column:
+            base.replace(**{name: float(value)})
+    started = time.perf_counter()
+    table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr))
+    seconds = time.perf_counter() - started
+    if args.csv is not None:
+        write_atomically(args.csv, table.to_csv)
+    print(format_sweep(table, seconds, args.csv))
+    return 0 if table["converged"].all() else EXIT_NOT_CONVERGED
+
+
+def format_sweep(table, seconds: float, csv_path=None) -> str:
+    """A readable summary of a sweep table."""
+    sigma = table["std_error"]
+    above = int(np.sum(sigma > THRESHOLD))
+    lines = [
+        f"{len(table)} cases in {seconds:.2f} s; {int(table['converged'].sum())} converged; "
+        f"σ_ε above {100 * THRESHOLD:g} % in {above}",
+        f"σ_ε from {100 * sigma.min():.2f} % to {100 * sigma.max():.2f} %",
+    ]
+    varied = [name for name in CASE_FIELDS if len(np.unique(table[name])) > 1]
+    shown = range(len(table)) if len(table) <= 20 else np.argsort(sigma)[::-1][:10]
+    lines.append("every case:" if len(table) <= 20 else "the 10 largest σ_ε:")
+    header = "  ".join(f"{name:>8s}" for name in varied) + "   σ_ε (%)  max|ε| (%)  iterations"
+    lines.append("  " + header)
+    for row in shown:
+        cells = "  ".join(f"{table[name][row]:8.4g}" for name in varied)
+        flag = "" if table["converged"][row] else "  NOT CONVERGED"
+        lines.append(f"  {cells}   {100 * sigma[row]:7.2f}  {100 * table['max_error'][row]:10.2f}  "
+                     f"{table['iterations'][row]:10d}{flag}")  # fmt: skip
+    if csv_path is not None:
+        lines.append(f"wrote {csv_path}")
+    return "\n".join(lines)
+
+
+def _figures(args) -> int:
+    from dashboard.figures import write_figures  # Bokeh is needed here only
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    for path in write_figures(args.out, progress=_progress_bar(sys.stderr)):
+        print(f"wrote {path}")
+    return 0
+
+
 def _run(args) -> int:
     result = _simulate(args)
     if args.csv is not None:
@@ -274,10 +363,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return {"serve": _serve, "report": _report, "run": _run}[args.command](args)
+        commands = {"serve": _serve, "report": _report, "run": _run, "sweep": _sweep, "figures": _figures}
+        return commands[args.command](args)
     except ValueError as error:
         print(f"vbi {args.command}: error: {error}", file=sys.stderr)
     except OSError as error:
-        target = args.out if args.command == "report" else args.csv
+        target = getattr(args, "out", None) or getattr(args, "csv", None)
         print(f"vbi {args.command}: error: cannot write {target}: {error.strerror or error}", file=sys.stderr)
     return EXIT_INPUT

@@ -26,32 +26,32 @@ def exponential_kernels(poles: np.ndarray, dt: float, n: int) -> tuple[np.ndarra
 
     Parameters
     ----------
-    poles : ndarray, shape (m,), complex
-        Poles λ (1/s).
-    dt : float
-        Sample interval (s).
+    poles : ndarray, complex
+        Poles λ (1/s), of any shape.
+    dt : float or ndarray
+        Sample interval (s), broadcastable against ``poles`` (one per case in a batch).
     n : int
         Number of samples, ``t_k = k dt`` for ``k = 0 .. n-1``.
 
     Returns
     -------
-    kernel : ndarray, shape (m, n), complex
-        ``kernel[:, k]`` weights the input sample ``k`` places before the output.
-    start : ndarray, shape (m, n), complex
+    kernel : ndarray, shape poles.shape + (n,), complex
+        ``kernel[..., k]`` weights the input sample ``k`` places before the output.
+    start : ndarray, shape poles.shape + (n,), complex
         Correction per unit of the first input sample: its hat function is cut
         at ``t = 0`` because nothing is applied before then.
     """
     poles = np.asarray(poles, dtype=complex)
-    mu = poles * dt
+    mu = poles * np.asarray(dt)
     small = np.abs(mu) < _SMALL
     safe = np.where(small, 1.0, mu)
     # ∫_0^1 e^{μv} (1 - v) dv and ∫_{-1}^{1} e^{μv} (1 - |v|) dv
     head = np.where(small, 0.5 + mu / 6, (np.expm1(safe) - safe) / safe**2) * dt
     body = np.where(small, 1.0 + mu**2 / 12, (2 * np.sinh(safe / 2) / safe) ** 2) * dt
-    powers = np.exp(np.outer(mu, np.arange(n)))
-    kernel = body[:, None] * powers
-    kernel[:, 0] = head
-    start = -head[:, None] * powers
+    powers = np.exp(mu[..., None] * np.arange(n))
+    kernel = body[..., None] * powers
+    kernel[..., 0] = head
+    start = -head[..., None] * powers
     return kernel, start
 
 
@@ -101,5 +101,5 @@ def _sharpen(samples: np.ndarray) -> np.ndarray:
     this correction cancels that term, leaving an error of order (ωΔt)⁴.
     """
     sharpened = samples.copy()
-    sharpened[:, 1:-1] -= (samples[:, 2:] - 2 * samples[:, 1:-1] + samples[:, :-2]) / 12
+    sharpened[..., 1:-1] -= (samples[..., 2:] - 2 * samples[..., 1:-1] + samples[..., :-2]) / 12
     return sharpened

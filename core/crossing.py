@@ -90,8 +90,8 @@ class Crossing:
         """A step that resolves the fastest mode with POINTS_PER_PERIOD samples."""
         return 2 * np.pi / (self.fastest_frequency() * POINTS_PER_PERIOD)
 
-    def grid(self, time_step: float | None = None) -> Grid:
-        """Sample the crossing on a uniform grid no coarser than ``time_step`` (s)."""
+    def sample_count(self, time_step: float | None = None) -> int:
+        """Samples on the grid no coarser than ``time_step`` (s; default from the fastest mode)."""
         if time_step is None:
             time_step = self.default_time_step()
         check_number("time_step", time_step, 0, low_open=True)
@@ -103,7 +103,11 @@ class Crossing:
                 f"step {time_step:.3g} s); at most {MAX_SAMPLES} are allowed: raise the speed "
                 "or use fewer modes"
             )
-        return Grid(self, np.linspace(0.0, self.duration, intervals + 1))
+        return intervals + 1
+
+    def grid(self, time_step: float | None = None) -> Grid:
+        """Sample the crossing on a uniform grid no coarser than ``time_step`` (s)."""
+        return Grid(self, np.linspace(0.0, self.duration, self.sample_count(time_step)))
 
 
 class Grid:

@@ -10,16 +10,20 @@ from .crossing import Crossing
 from .guideline import THRESHOLD, Guideline
 
 
-def error_measures(t: np.ndarray, error: np.ndarray) -> tuple[float, float]:
+def error_measures(t: np.ndarray, error: np.ndarray):
     """max|ε| and σ_ε of ``error`` sampled at ``t`` over the whole of ``t``.
 
     σ_ε is the standard deviation of ε(t) as a time average (trapezoidal rule),
-    so it does not depend on how finely ε is sampled.
+    so it does not depend on how finely ε is sampled. Works along the last axis:
+    for arrays of shape (cases, n) it returns two arrays of shape (cases,).
     """
-    duration = t[-1] - t[0]
-    mean = np.trapezoid(error, t) / duration
-    variance = np.trapezoid((error - mean) ** 2, t) / duration
-    return float(np.max(np.abs(error))), float(np.sqrt(variance))
+    duration = t[..., -1] - t[..., 0]
+    mean = np.trapezoid(error, t, axis=-1) / duration
+    variance = np.trapezoid((error - mean[..., None]) ** 2, t, axis=-1) / duration
+    largest, sigma = np.max(np.abs(error), axis=-1), np.sqrt(variance)
+    if np.ndim(largest) == 0:
+        return float(largest), float(sigma)
+    return largest, sigma
 
 
 @dataclass(frozen=True, eq=False)

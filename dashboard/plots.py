@@ -109,3 +109,53 @@ def convergence(data: dict) -> hv.Overlay:
         hv.Curve((iterations, residuals), *dims).opts(color="#9467bd", line_width=2, tools=["hover"])
         * hv.HLine(data["tol"]).opts(color="black", line_dash="dashed")
     ).opts(hv.opts.Overlay(responsive=True, height=220, title=title, logy=True, framewise=True))
+
+
+PARAMETER_LABELS = {
+    "alpha": "speed parameter α",
+    "gamma": "frequency ratio γ",
+    "kappa": "mass ratio κ",
+    "zeta_v": "vehicle damping ζ_v",
+    "zeta_b": "bridge damping ζ_b",
+    "bump": "step height h_s",
+}
+
+
+def family(table, x: str, family_name: str, measure: str = "std_error", family_label: str | None = None):
+    """σ_ε (or max|ε|) in percent against ``x``, one curve per value of ``family_name``, with the 5 % line."""
+    label = "σ_ε (%)" if measure == "std_error" else "max|ε| (%)"
+    x_dim = hv.Dimension(x, label=PARAMETER_LABELS[x])
+    y_dim = hv.Dimension("value", label=label)
+    curves = []
+    for value in np.unique(table[family_name]):
+        rows = table[family_name] == value
+        order = np.argsort(table[x][rows])
+        curves.append(
+            hv.Curve((table[x][rows][order], 100 * table[measure][rows][order]), x_dim, y_dim,
+                     label=f"{family_name} = {value:g}").opts(line_width=2, tools=["hover"])
+        )  # fmt: skip
+    threshold = hv.HLine(100 * THRESHOLD).opts(color="black", line_dash="dashed")
+    title = f"{label} against {PARAMETER_LABELS[x]}, families of {family_label or PARAMETER_LABELS[family_name]}"
+    return hv.Overlay([*curves, threshold]).opts(
+        hv.opts.Overlay(responsive=True, height=380, title=title, legend_position="top_right", framewise=True,
+                        xlabel=x_dim.label, ylabel=label)
+    )  # fmt: skip
+
+
+def interaction_map(data: dict):
+    """σ_ε over two parameters as a heatmap, with its 5 % contour and the paper's guideline boundary."""
+    x_dim = hv.Dimension(data["x_name"], label=PARAMETER_LABELS[data["x_name"]])
+    y_dim = hv.Dimension(data["y_name"], label=PARAMETER_LABELS[data["y_name"]])
+    sigma = hv.QuadMesh((data["x"], data["y"], 100 * data["std_error"]), [x_dim, y_dim], "σ_ε (%)").opts(
+        cmap="viridis", colorbar=True, tools=["hover", "tap"], clabel="σ_ε (%)"
+    )
+    layers = [sigma]
+    if len(data["x"]) > 1 and len(data["y"]) > 1:
+        grid = hv.Image((data["x"], data["y"], 100 * data["std_error"]), [x_dim, y_dim])
+        layers.append(hv.operation.contours(grid, levels=[100 * data["threshold"]], filled=False).opts(
+            color="white", line_width=3))  # fmt: skip
+        guide = hv.Image((data["x"], data["y"], data["guideline_negligible"].astype(float)), [x_dim, y_dim])
+        layers.append(hv.operation.contours(guide, levels=[0.5], filled=False).opts(
+            color="#ff7f0e", line_width=3, line_dash="dashed"))  # fmt: skip
+    title = "σ_ε: white line 5 %, orange dashed the paper's guideline (negligible on its low side)"
+    return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=420, title=title, framewise=True))
