@@ -393,6 +393,13 @@ class Explorer(pn.viewable.Viewer):
         )  # fmt: skip
         return pn.Column(presets, self.bridge_note, tabs, advanced, report, sizing_mode="stretch_width")
 
+    def _studies(self):
+        from .study import FamilyStudy, MapStudy
+
+        if not hasattr(self, "_family_study"):
+            self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
+        return self._family_study, self._map_study
+
     def _outputs(self):
         indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,
                             sizing_mode="stretch_width")  # fmt: skip
@@ -406,12 +413,22 @@ class Explorer(pn.viewable.Viewer):
             sizing_mode="stretch_width",
         )
 
+    def _main(self):
+        family, interaction = self._studies()
+        return pn.Tabs(
+            ("Single case", self._outputs()),
+            ("Parametric study", family),
+            ("Interaction map", interaction),
+            dynamic=True,
+            sizing_mode="stretch_width",
+        )
+
     def template(self) -> pn.template.FastListTemplate:
         """The whole page. System fonts only: the page makes no request off the machine."""
         return pn.template.FastListTemplate(
             title="VBI Explorer: heavy vehicles on highway bridges",
             sidebar=[self._inputs()],
-            main=[self._outputs()],
+            main=[self._main()],
             font="system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif",
             font_url="",
             design=Fast,
@@ -421,7 +438,7 @@ class Explorer(pn.viewable.Viewer):
         )
 
     def __panel__(self):
-        return pn.Row(pn.Column(self._inputs(), width=380), self._outputs(), sizing_mode="stretch_width")
+        return pn.Row(pn.Column(self._inputs(), width=380), self._main(), sizing_mode="stretch_width")
 
 
 def _same_float(choice: float, text) -> bool:

@@ -113,3 +113,19 @@ def test_vbi_serve_serves_the_dashboard(tmp_path):
     finally:
         server.terminate()
         server.wait(10)
+
+
+def test_a_parametric_study_runs_in_the_page(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app)
+    page.locator(".bk-tab", has_text="Parametric study").click()
+    run = page.get_by_role("button", name="Run")
+    run.wait_for(timeout=20_000)
+    before = page.locator("canvas").count()
+    run.click()
+    for _ in range(300):
+        if page.locator("canvas").count() > before:
+            break
+        page.wait_for_timeout(100)
+    assert page.locator("canvas").count() > before  # the family plot is drawn
+    assert page.console_errors == [] and off_machine(page.requests) == []

@@ -1,0 +1,187 @@
+"""Parametric studies in the dashboard: a family plot and an interaction map.
+
+Each study runs core's batch sweep in a worker thread, so the page stays
+responsive; it reports progress, can be cancelled, and a point clicked on its
+plot loads that case into the main view. The fixed values come from the main
+view's sliders when the study is run.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import holoviews as hv
+import numpy as np
+import panel as pn
+import param
+
+from core.case import NONDIMENSIONAL
+from core.sweep import grid_cases, interaction_map, parse_values, sweep
+
+from . import plots
+
+CHOICES = {plots.PARAMETER_LABELS[name]: name for name in NONDIMENSIONAL}
+
+
+class _Study(pn.viewable.Viewer):
+    """Running a sweep off the event loop, with progress, cancel and a message."""
+
+    running = param.Boolean(default=False, precedence=-1)
+    message = param.String(default="", precedence=-1)
+    outcome = param.Parameter(default=None, precedence=-1, doc="The last study's result.")
+
+    def __init__(self, explorer, **params):
+        super().__init__(**params)
+        self._explorer = explorer
+        self._cancel = threading.Event()
+        self._progress = pn.indicators.Progress(value=0, max=1, visible=False, sizing_mode="stretch_width")
+        self._run_button = pn.widgets.Button(name="Run", button_type="primary", width=100)
+        self._cancel_button = pn.widgets.Button(name="Cancel", button_type="default", width=100, disabled=True)
+        self._run_button.on_click(lambda event: self.run())
+        self._cancel_button.on_click(lambda event: self.cancel())
+
+    # Subclasses give the grid and how to solve it.
+    def _values(self) -> dict[str, np.ndarray]:
+        raise NotImplementedError
+
+    def _solve(self, values, base, progress, cancelled):
+        raise NotImplementedError
+
+    def run(self, blocking: bool = False) -> None:
+        """Start the study (in a worker thread unless ``blocking``)."""
+        if self.running:
+            return
+        try:
+            values = self._values()
+            base = self._explorer.case()
+            grid_cases(base, values)  # every value is validated before anything is solved
+        except ValueError as error:
+            self.message = f"Not run: {error}"
+            return
+        self._cancel.clear()
+        self.param.update(running=True, message="")
+        self._progress.param.update(value=0, max=max(int(np.prod([len(v) for v in values.values()])), 1), visible=True)
+        self._run_button.disabled, self._cancel_button.disabled = True, False
+
+        def work():
+            try:
+                outcome = self._solve(values, base, self._report_progress, self._cancel.is_set)
+            except Exception as error:  # a study must never break the session
+                self.message = f"The study failed: {error}"
+            else:
+                self.outcome = outcome
+                self.message = "" if _complete(outcome) else "Cancelled: the plot shows the cases done so far."
+            finally:
+                self.running = False
+                self._run_button.disabled, self._cancel_button.disabled = False, True
+                self._progress.visible = False
+
+        if blocking:
+            work()
+        else:
+            threading.Thread(target=work, name="vbi-study", daemon=True).start()
+
+    def cancel(self) -> None:
+        """Ask a running study to stop after the current batch."""
+        self._cancel.set()
+
+    def _report_progress(self, done: int, total: int) -> None:
+        self._progress.param.update(value=done, max=total)
+
+    @param.depends("message")
+    def _message_view(self):
+        return pn.pane.Alert(self.message, alert_type="warning", visible=bool(self.message))
+
+    def _controls(self, *parameters) -> pn.Column:
+        return pn.Column(
+            pn.Param(self.param, parameters=list(parameters), show_name=False, default_layout=pn.Row),
+            pn.Row(self._run_button, self._cancel_button, self._progress, sizing_mode="stretch_width"),
+            self._message_view,
+            sizing_mode="stretch_width",
+        )
+
+
+def _complete(outcome) -> bool:
+    return outcome.complete if hasattr(outcome, "complete") else bool(outcome["complete"])
+
+
+class FamilyStudy(_Study):
+    """σ_ε (or max|ε|) against one parameter, one curve per value of another, as in the paper's Figs 6–10."""
+
+    x = param.Selector(default="gamma", objects=CHOICES, label="Horizontal axis")
+    x_values = param.String(default="0.25:2.0:36", label="Its values (list or START:STOP:COUNT)")
+    family = param.Selector(default="alpha", objects=CHOICES, label="Family")
+    family_values = param.String(default="0.05,0.1,0.15,0.2", label="Family values")
+    measure = param.Selector(default="std_error", objects={"σ_ε": "std_error", "max|ε|": "max_error"}, label="Plot")
+
+    def _values(self):
+        if self.x == self.family:
+            raise ValueError("the horizontal axis and the family must be different parameters")
+        return {self.x: parse_values(self.x, self.x_values), self.family: parse_values(self.family, self.family_values)}
+
+    def _solve(self, values, base, progress, cancelled):
+        return sweep(values, base, progress=progress, cancelled=cancelled)
+
+    @param.depends("outcome", "measure")
+    def plot(self):
+        if self.outcome is None or not len(self.outcome):
+            return pn.pane.Markdown("Choose the parameters and press **Run**. The fixed values are the main view's.")
+        element = plots.family(self.outcome, self.x, self.family, self.measure).opts(
+            hv.opts.Curve(tools=["hover", "tap"])
+        )
+        tap = hv.streams.Tap(source=element)
+        tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
+        return pn.pane.HoloViews(element, sizing_mode="stretch_width")
+
+    def load(self, x: float | None, y: float | None) -> None:
+        """Load the case nearest to a clicked point (x, y in the plot's units) into the main view."""
+        if x is None or y is None or self.outcome is None or not len(self.outcome):
+            return
+        table = self.outcome
+        x_name, family = self.x, self.family
+        xs, ys = table[x_name], 100 * table[self.measure]
+        span_x, span_y = np.ptp(xs) or 1.0, np.ptp(ys) or 1.0
+        row = int(np.argmin(((xs - x) / span_x) ** 2 + ((ys - y) / span_y) ** 2))
+        self._explorer.param.update({x_name: float(table[x_name][row]), family: float(table[family][row])})
+
+    def __panel__(self):
+        return pn.Column(self._controls("x", "x_values", "family", "family_values", "measure"), self.plot,
+                         sizing_mode="stretch_width")  # fmt: skip
+
+
+class MapStudy(_Study):
+    """σ_ε over the plane of two parameters, with the 5 % contour and the paper's guideline."""
+
+    x = param.Selector(default="alpha", objects=CHOICES, label="Horizontal axis")
+    x_values = param.String(default="0.05:0.2:16", label="Its values")
+    y = param.Selector(default="gamma", objects=CHOICES, label="Vertical axis")
+    y_values = param.String(default="0.25:2.0:36", label="Its values")
+
+    def _values(self):
+        if self.x == self.y:
+            raise ValueError("the two axes must be different parameters")
+        return {self.x: parse_values(self.x, self.x_values), self.y: parse_values(self.y, self.y_values)}
+
+    def _solve(self, values, base, progress, cancelled):
+        x_values, y_values = values[self.x], values[self.y]
+        return interaction_map(self.x, x_values, self.y, y_values, base, progress=progress, cancelled=cancelled)
+
+    @param.depends("outcome")
+    def plot(self):
+        if self.outcome is None:
+            return pn.pane.Markdown("Choose two parameters and press **Run**. The others are the main view's.")
+        element = plots.interaction_map(self.outcome)
+        tap = hv.streams.Tap(source=element)
+        tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
+        return pn.pane.HoloViews(element, sizing_mode="stretch_width")
+
+    def load(self, x: float | None, y: float | None) -> None:
+        """Load the grid point nearest to a click into the main view."""
+        if x is None or y is None or self.outcome is None:
+            return
+        data = self.outcome
+        i, j = int(np.argmin(np.abs(data["x"] - x))), int(np.argmin(np.abs(data["y"] - y)))
+        self._explorer.param.update({data["x_name"]: float(data["x"][i]), data["y_name"]: float(data["y"][j])})
+
+    def __panel__(self):
+        return pn.Column(self._controls("x", "x_values", "y", "y_values"), self.plot, sizing_mode="stretch_width")
