@@ -305,7 +305,21 @@ class Explorer(pn.viewable.Viewer):
         if self.result.tol is not None:
             solver["tol"] = self.result.tol
         command = report_command(self.result.case, solver, self.report_title, self.report_notes, "vbi-report.html")
-        return render_report(self.result, title=self.report_title, notes=self.report_notes, command=command)
+        return render_report(self.result, title=self.report_title, notes=self.report_notes, command=command,
+                             studies=self._study_figures())  # fmt: skip
+
+    def _study_figures(self) -> dict:
+        """The parametric study and interaction map last run in this session, for the report."""
+        figures = {}
+        if hasattr(self, "_family_study"):
+            family, interaction = self._family_study, self._map_study
+            if family.outcome is not None and len(family.outcome):
+                figures["Parametric study (run in the dashboard)"] = plots.family(
+                    family.outcome, family.x, family.family, family.measure
+                )
+            if interaction.outcome is not None:
+                figures["Interaction map (run in the dashboard)"] = plots.interaction_map(interaction.outcome)
+        return figures
 
     def report_file(self) -> io.BytesIO | None:
         """The report as a download; on failure, a message in the page instead of a file."""

@@ -139,8 +139,14 @@ def _format(value) -> str:
     return str(value)
 
 
-def render_report(result, *, title: str, notes: str = "", command: str = "", now: datetime | None = None) -> str:
-    """The whole report for a converged ``result`` of a non-dimensional case, as an HTML string."""
+def render_report(
+    result, *, title: str, notes: str = "", command: str = "", now: datetime | None = None, studies: dict | None = None
+) -> str:
+    """The whole report for a converged ``result`` of a non-dimensional case, as an HTML string.
+
+    ``studies`` maps a heading to a HoloViews element (a parametric study or an
+    interaction map run in the dashboard); each is added as its own section.
+    """
     if result.case is None:
         raise ValueError("a report needs a result of a Case (core.simulate)")
     case, guide = result.case, result.guideline
@@ -152,7 +158,9 @@ def render_report(result, *, title: str, notes: str = "", command: str = "", now
         "convergence": _figure(plots.convergence(frame)),
     }
     explorer, _ = _gamma_explorer(result)
-    models = {**figures, "gamma": explorer}
+    studies = studies or {}
+    study_figures = {f"study{index}": _figure(element) for index, element in enumerate(studies.values())}
+    models = {**figures, "gamma": explorer, **study_figures}
     bundle = bundle_for_objs_and_resources(list(models.values()), RESOURCES)
     # Bokeh lists the external files of every imported model class, Panel's among them;
     # the report inlines all it needs and must fetch nothing.
@@ -194,6 +202,9 @@ def render_report(result, *, title: str, notes: str = "", command: str = "", now
     sigma, biggest = 100 * result.std_error, 100 * result.max_error
     notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
     written = now.strftime("%Y-%m-%d %H:%M UTC")
+    study_sections = "".join(
+        f"<h2>{html.escape(heading)}</h2>\n{divs[f'study{index}']}\n" for index, heading in enumerate(studies)
+    )
     ranges = "all parameters inside" if guide.in_studied_range else html.escape("; ".join(guide.outside))
     return _check_self_contained(f"""<!DOCTYPE html>
 <html lang="en">
@@ -234,6 +245,7 @@ on a rigid road) and with the coupled vehicle.</p>
 <p>Precomputed when this report was written: the same case with γ from {GAMMA_STATES[0]:g} to
 {GAMMA_STATES[-1]:g}.</p>
 {divs["gamma"]}
+{study_sections}
 <h2>Method</h2>
 {METHOD}
 <p>Reference: {CITATION}</p>

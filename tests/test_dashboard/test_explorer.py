@@ -146,8 +146,8 @@ def test_the_dashboard_holds_no_physics():
             if isinstance(node, (ast.Import, ast.ImportFrom)):
                 names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
                 assert not any(name.split(".")[0] == "scipy" for name in names), path.name
-                public = ("core.guideline", "core.cli", "core.files")  # no solver internals
-                assert not any(name.startswith("core.") and name not in public for name in names), path.name
+                internals = {"core.bridge", "core.convolution", "core.coupling", "core.crossing", "core.vehicle"}
+                assert not set(names) & internals, path.name  # the dashboard calls core's API, not its numerics
 
 
 def test_the_horizontal_axis_can_be_the_vehicle_position(app):

@@ -85,3 +85,15 @@ def test_a_study_runs_off_the_event_loop(studies):
 
         time.sleep(0.05)
     assert not family.running and len(family.outcome) == 3
+
+
+def test_a_report_includes_the_studies_that_were_run(studies):
+    app, family, interaction = studies
+    assert "Parametric study (run in the dashboard)" not in app.report_html()
+    family.param.update(x_values="0.5:1.5:3", family_values="0.1")
+    family.run(blocking=True)
+    interaction.param.update(x_values="0.05:0.2:3", y_values="0.5:1.5:3")
+    interaction.run(blocking=True)
+    page = app.report_html()
+    assert "<h2>Parametric study (run in the dashboard)</h2>" in page
+    assert "<h2>Interaction map (run in the dashboard)</h2>" in page
