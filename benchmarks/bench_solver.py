@@ -9,28 +9,18 @@ All figures come from this one run: medians, and ratios to the baseline.
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from timing import median_seconds  # noqa: E402
+
 from core import Case, simulate  # noqa: E402
 
 TARGET_ACCURACY = 1e-3  # of y_st
-
-
-def median_seconds(function, repeats: int) -> float:
-    function()  # warm up
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def baseline(case: Case, t_eval: np.ndarray, method: str, rtol: float) -> np.ndarray:

@@ -9,7 +9,6 @@ including interpreter start-up; and a 10⁴-case grid over all six parameters.
 
 from __future__ import annotations
 
-import statistics
 import subprocess
 import sys
 import time
@@ -18,6 +17,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from timing import median_seconds  # noqa: E402
+
 from core import Case, simulate  # noqa: E402
 from core.sweep import grid_cases, sweep  # noqa: E402
 
@@ -30,15 +31,6 @@ SIX = {
     "zeta_b": [0.01, 0.02, 0.03, 0.05],
     "bump": np.linspace(0.0, 10.0, 5),
 }
-
-
-def median_seconds(function, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
