@@ -119,7 +119,7 @@ class Explorer(pn.viewable.Viewer):
         self._location = location
         self._pipe = hv.streams.Pipe(data=None)
         self._gauge = pn.indicators.Gauge(
-            name="σ_ε",
+            label="σ_ε",
             value=0.0,
             bounds=(0, 20),
             format="{value} %",
@@ -129,12 +129,12 @@ class Explorer(pn.viewable.Viewer):
             height=260,
         )
         self._max_error = pn.indicators.Number(
-            name="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
+            label="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
         )
         self._verdict = pn.pane.Alert("", alert_type="success", sizing_mode="stretch_width", margin=(0, 10))
         self._status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
         self._download = pn.widgets.FileDownload(
-            callback=self.report_file, filename="vbi-report.html", label="Export report", button_type="primary",
+            callback=self.report_file, filename="vbi-report.html", label="Export report", color="primary",
             sizing_mode="stretch_width",
         )  # fmt: skip
         ignored = self.apply_query(location.query_params) if location is not None else []

@@ -35,8 +35,8 @@ class _Study(pn.viewable.Viewer):
         self._explorer = explorer
         self._cancel = threading.Event()
         self._progress = pn.indicators.Progress(value=0, max=1, visible=False, sizing_mode="stretch_width")
-        self._run_button = pn.widgets.Button(name="Run", button_type="primary", width=100)
-        self._cancel_button = pn.widgets.Button(name="Cancel", button_type="default", width=100, disabled=True)
+        self._run_button = pn.widgets.Button(label="Run", color="primary", width=100)
+        self._cancel_button = pn.widgets.Button(label="Cancel", width=100, disabled=True)
         self._run_button.on_click(lambda event: self.run())
         self._cancel_button.on_click(lambda event: self.cancel())
 
