@@ -1,7 +1,8 @@
 """The ``vbi`` command line.
 
 Exit status: 0 on success, 2 for invalid input or an unwritable output, 3 when
-the coupling iteration did not converge (the results are still reported).
+the coupling iteration did not converge (the results are still reported), and
+1 for an internal error.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from .guideline import THRESHOLD
 from .results import Result
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, simulate
 
-EXIT_INPUT, EXIT_NOT_CONVERGED = 2, 3
+EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED = 1, 2, 3
 CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
 CASE_OPTIONS = {  # option: (Case field, help)
     "--alpha": ("alpha", "speed parameter α = πV/(ω₁L); 0 < α ≤ 2 (paper: 0.05–0.20)"),
@@ -370,4 +371,9 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as error:
         target = getattr(args, "out", None) or getattr(args, "csv", None)
         print(f"vbi {args.command}: error: cannot write {target}: {error.strerror or error}", file=sys.stderr)
+    except Exception as error:  # a bug, not bad input: still one line, and a distinct status
+        print(
+            f"vbi {args.command}: internal error: {type(error).__name__}: {error} (please report it)", file=sys.stderr
+        )
+        return EXIT_INTERNAL
     return EXIT_INPUT

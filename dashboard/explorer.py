@@ -248,6 +248,12 @@ class Explorer(pn.viewable.Viewer):
         except ValueError as error:
             self.status = f"Not computed: {error}. The plots show the last good case."
             return
+        except Exception as error:  # a bug must not break the session either
+            self.status = (
+                f"Not computed, because of an internal error ({type(error).__name__}: {error}). "
+                "The plots show the last good case."
+            )
+            return
         if not result.converged:
             self.status = (
                 f"The coupling iteration {result.message}. The plots show the last good case; "

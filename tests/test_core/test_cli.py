@@ -127,3 +127,15 @@ def test_help_and_version():
 def test_console_script_is_installed():
     done = subprocess.run(["vbi", "run", "--json"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and json.loads(done.stdout)["converged"] is True
+
+
+def test_an_internal_error_is_one_line_with_its_own_status(monkeypatch, capsys):
+    import core.cli
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("solver on fire")
+
+    monkeypatch.setattr(core.cli, "simulate", broken)
+    assert main(["run"]) == 1
+    err = capsys.readouterr().err
+    assert err == "vbi run: internal error: RuntimeError: solver on fire (please report it)\n"

@@ -156,3 +156,14 @@ def test_the_horizontal_axis_can_be_the_vehicle_position(app):
     assert coupled.kdims[0].label == "leading wheel position x/L"
     np.testing.assert_allclose(coupled.dimension_values(0), app.result.x / app.result.crossing.bridge.span)
     assert coupled.dimension_values(0)[-1] == pytest.approx(1.0)
+
+
+def test_an_internal_error_keeps_the_session_and_the_last_result(app, monkeypatch):
+    good = app.result
+
+    def broken(*args):
+        raise RuntimeError("numerics on fire")
+
+    monkeypatch.setattr(explorer_module, "solve", broken)
+    app.alpha = 0.2
+    assert "internal error (RuntimeError: numerics on fire)" in app.status and app.result is good
