@@ -11,8 +11,8 @@ import argparse
 import importlib.util
 import json
 import math
+import os
 import shlex
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -213,10 +213,8 @@ def _serve(args) -> int:
     if args.show:
         command.append("--show")
     print(f"VBI Explorer dashboard: http://{origin}/app  (Ctrl+C to stop)", flush=True)
-    try:
-        return subprocess.call(command)
-    except KeyboardInterrupt:
-        return 0
+    # Become the server rather than its parent, so that stopping `vbi serve` stops the server.
+    os.execv(sys.executable, command)
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
