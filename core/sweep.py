@@ -284,7 +284,7 @@ class _Batch:
         elevation = np.repeat(step[:, None], n, axis=1)
         filtered = sp_fft.irfft(vehicle * sp_fft.rfft(_sharpen(elevation), nfft, axis=-1), nfft, axis=-1)[:, :n]
         initial_loads = weight[:, None] + filtered + start * step[:, None] + feedthrough[:, None] * elevation
-        static = weight * np.sum(at_midspan**2 / (modal_mass[:, None] * omega**2), axis=1)
+        static = np.array([c.static_deflection for c in cases])
         return cls(t, shapes, shape_rates, at_midspan, modal_mass, bridge, vehicle, feedthrough, damping,
                    initial_loads, static, nfft)  # fmt: skip
 

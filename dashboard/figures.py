@@ -14,7 +14,7 @@ from core.files import write_atomically
 from core.sweep import sweep
 
 from . import plots
-from .report import RESOURCES, STYLE, _check_self_contained, bundle_for_objs_and_resources
+from .report import STYLE, _check_self_contained, inline_resources
 
 
 def family_tables(progress=None) -> dict:
@@ -43,14 +43,12 @@ def write_figures(folder: Path, progress=None) -> list[Path]:
         measures = ("std_error", "max_error") if name == "fig6" else ("std_error",)
         figures = [hv.render(plots.family(table, "gamma", parameter, measure, label), backend="bokeh")
                    for measure in measures]  # fmt: skip
-        bundle = bundle_for_objs_and_resources(figures, RESOURCES)
-        bundle.js_files.clear()
-        bundle.css_files.clear()
+        resources = inline_resources(figures)
         script, divs = components(figures)
         title = f"{name.replace('fig', 'Fig. ')}: σ_ε against γ for four values of {label}"
         page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{html.escape(title)}</title><style>{STYLE}</style>
-{"".join(bundle)}
+{resources}
 {script}</head><body>
 <h1>{html.escape(title)}</h1>
 <p class="meta">VBI Explorer {__version__}. Green &amp; Cebon (1997), Figs 6–10. Other parameters at the Fig. 4 base

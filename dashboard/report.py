@@ -161,12 +161,7 @@ def render_report(
     studies = studies or {}
     study_figures = {f"study{index}": _figure(element) for index, element in enumerate(studies.values())}
     models = {**figures, "gamma": explorer, **study_figures}
-    bundle = bundle_for_objs_and_resources(list(models.values()), RESOURCES)
-    # Bokeh lists the external files of every imported model class, Panel's among them;
-    # the report inlines all it needs and must fetch nothing.
-    bundle.js_files.clear()
-    bundle.css_files.clear()
-    resources = "\n".join(bundle)
+    resources = inline_resources(list(models.values()))
     script, divs = components(models)
     kind, verdict_markdown = verdict(result)
     now = now or datetime.now(timezone.utc)
@@ -254,6 +249,18 @@ on a rigid road) and with the coupled vehicle.</p>
 </body>
 </html>
 """)
+
+
+def inline_resources(models: list) -> str:
+    """The <script> and <style> elements that render ``models``, all inline.
+
+    Bokeh lists the external files of every imported model class, Panel's among them;
+    a static page inlines all it needs and must fetch nothing, so those lists are dropped.
+    """
+    bundle = bundle_for_objs_and_resources(models, RESOURCES)
+    bundle.js_files.clear()
+    bundle.css_files.clear()
+    return "\n".join(bundle)
 
 
 def _check_self_contained(page: str) -> str:
