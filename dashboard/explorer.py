@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import io
 import math
@@ -134,7 +135,7 @@ class Explorer(pn.viewable.Viewer):
         self._verdict = pn.pane.Alert("", alert_type="success", sizing_mode="stretch_width", margin=(0, 10))
         self._status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
         self._download = pn.widgets.FileDownload(
-            callback=self.report_file, filename="vbi-report.html", label="Export report", color="primary",
+            callback=self._download_report, filename="vbi-report.html", label="Export report", color="primary",
             sizing_mode="stretch_width",
         )  # fmt: skip
         ignored = self.apply_query(location.query_params) if location is not None else []
@@ -326,6 +327,14 @@ class Explorer(pn.viewable.Viewer):
             if interaction.outcome is not None:
                 figures["Interaction map (run in the dashboard)"] = plots.interaction_map(interaction.outcome)
         return figures
+
+    async def _download_report(self) -> io.BytesIO | None:
+        """The export button's callback: render in a worker thread, so the page stays live."""
+        self._download.loading = True
+        try:
+            return await asyncio.to_thread(self.report_file)
+        finally:
+            self._download.loading = False
 
     def report_file(self) -> io.BytesIO | None:
         """The report as a download; on failure, a message in the page instead of a file."""

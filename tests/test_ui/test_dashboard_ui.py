@@ -129,3 +129,15 @@ def test_a_parametric_study_runs_in_the_page(served_app, watched_page):
         page.wait_for_timeout(100)
     assert page.locator("canvas").count() > before  # the family plot is drawn
     assert page.console_errors == [] and off_machine(page.requests) == []
+
+
+def test_export_report_downloads_the_case_on_screen(served_app, watched_page, tmp_path):
+    page = watched_page
+    open_app(page, served_app + "?alpha=0.15")
+    with page.expect_download(timeout=60_000) as download:
+        page.get_by_role("button", name="Export report").click()
+    path = tmp_path / "report.html"
+    download.value.save_as(path)
+    text = path.read_text()
+    assert "<th>speed parameter α</th><td>0.15</td>" in text and "VBI Explorer report" in text
+    assert page.console_errors == [] and off_machine(page.requests) == []
