@@ -19,6 +19,7 @@ from core.guideline import STUDIED_RANGES
 from . import plots
 from .presets import BRIDGES, CASES, NOTES
 from .solver import solve
+from .study import FamilyStudy, MapStudy
 from .theme import Fast
 from .verdict import verdict
 from .widgets import PromptSlider
@@ -138,6 +139,7 @@ class Explorer(pn.viewable.Viewer):
             callback=self._download_report, filename="vbi-report.html", label="Export report", color="primary",
             sizing_mode="stretch_width",
         )  # fmt: skip
+        self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         ignored = self.apply_query(location.query_params) if location is not None else []
         self._sync_physical()
         self._solve()
@@ -318,14 +320,13 @@ class Explorer(pn.viewable.Viewer):
     def _study_figures(self) -> dict:
         """The parametric study and interaction map last run in this session, for the report."""
         figures = {}
-        if hasattr(self, "_family_study"):
-            family, interaction = self._family_study, self._map_study
-            if family.outcome is not None and len(family.outcome):
-                figures["Parametric study (run in the dashboard)"] = plots.family(
-                    family.outcome, family.x, family.family, family.measure
-                )
-            if interaction.outcome is not None:
-                figures["Interaction map (run in the dashboard)"] = plots.interaction_map(interaction.outcome)
+        family, interaction = self._studies()
+        if family.outcome is not None and len(family.outcome):
+            figures["Parametric study (run in the dashboard)"] = plots.family(
+                family.outcome, family.x, family.family, family.measure
+            )
+        if interaction.outcome is not None:
+            figures["Interaction map (run in the dashboard)"] = plots.interaction_map(interaction.outcome)
         return figures
 
     async def _download_report(self) -> io.BytesIO | None:
@@ -423,10 +424,6 @@ class Explorer(pn.viewable.Viewer):
         return pn.Column(presets, self.bridge_note, tabs, advanced, report, sizing_mode="stretch_width")
 
     def _studies(self):
-        from .study import FamilyStudy, MapStudy
-
-        if not hasattr(self, "_family_study"):
-            self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         return self._family_study, self._map_study
 
     def _outputs(self):
