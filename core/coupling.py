@@ -30,6 +30,7 @@ class CoupledSolution:
     ----------
     loads : ndarray (wheels, n), wheel loads P(t) (N)
     deflection : ndarray (n,), deflection at the response point (m, downward)
+    under_wheels : ndarray (wheels, n), deflection under each wheel (m, downward; zero off the span)
     converged : bool
     iterations : int, coupling iterations taken (0 for a direct solve)
     residuals : tuple of float, the relative residual after each iteration (see :func:`iterate`)
@@ -38,6 +39,7 @@ class CoupledSolution:
 
     loads: np.ndarray
     deflection: np.ndarray
+    under_wheels: np.ndarray
     converged: bool
     iterations: int
     residuals: tuple[float, ...]
@@ -85,8 +87,8 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
     else:
         message = f"did not converge in {max_iterations} iterations (last residual {residuals[-1]:.3g}, tol {tol:g})"
     loads = grid.loads_on(deflection, rate)
-    _, _, at_point = grid.bridge_response(loads)
-    return CoupledSolution(loads, at_point, converged, len(residuals), tuple(residuals), message)
+    under, _, at_point = grid.bridge_response(loads)
+    return CoupledSolution(loads, at_point, under, converged, len(residuals), tuple(residuals), message)
 
 
 _ANDERSON_DEPTH = 5
@@ -216,4 +218,5 @@ def solve_monolithic(grid: Grid) -> CoupledSolution:
     _, _, load_gain, load_offset = _coupled_system(grid, t)
     loads = (vehicle.static_loads[None, :] + load_offset + np.einsum("tws,ts->tw", load_gain, states)).T
     deflection = states[:, :modes] @ grid.point_shape
-    return CoupledSolution(loads, deflection, True, 0, (), "direct solve (Gauss–Legendre, order 4)")
+    under = np.einsum("nwk,kn->wk", grid.shapes, states[:, :modes])
+    return CoupledSolution(loads, deflection, under, True, 0, (), "direct solve (Gauss–Legendre, order 4)")

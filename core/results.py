@@ -45,6 +45,7 @@ class Result:
     y_constant_force : ndarray (n,), response to constant moving forces (the static loads)
     y_initial : ndarray (n,), response to the initial wheel loads P⁽⁰⁾ (vehicle on the undeflected road)
     y_coupled : ndarray (n,), response of the coupled system
+    y_under_wheels : ndarray (wheels, n), coupled deflection under each wheel (zero off the span)
     load_initial, load_coupled : ndarray (wheels, n), wheel loads P(t) (N)
     static_deflection : float, y_st (m)
     converged : bool
@@ -63,6 +64,7 @@ class Result:
     y_constant_force: np.ndarray
     y_initial: np.ndarray
     y_coupled: np.ndarray
+    y_under_wheels: np.ndarray
     load_initial: np.ndarray
     load_coupled: np.ndarray
     static_deflection: float

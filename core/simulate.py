@@ -85,6 +85,7 @@ def simulate_crossing(
         y_constant_force=y_constant_force / y_static,
         y_initial=y_initial / y_static,
         y_coupled=coupled.deflection / y_static,
+        y_under_wheels=coupled.under_wheels / y_static,
         load_initial=grid.initial_loads,
         load_coupled=coupled.loads,
         static_deflection=y_static,

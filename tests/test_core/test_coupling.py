@@ -95,3 +95,15 @@ def test_two_wheel_vehicle_goes_through_the_same_coupling(profile):
     # The rear wheel meets the step between samples: first order in the step there.
     tolerance = 2e-4 if profile.entry_step == 0 else 5e-3
     assert np.max(np.abs(iterative.y_coupled - monolithic.y_coupled)) < tolerance * _scale(monolithic)
+
+
+def test_the_deflection_under_the_wheel_is_reported_by_both_routes():
+    case = Case(alpha=0.15)
+    iterative = simulate(case, tol=1e-9, max_iterations=2000)
+    monolithic = simulate(case, method="monolithic")
+    assert iterative.y_under_wheels.shape == (1, len(iterative.t))
+    np.testing.assert_allclose(iterative.y_under_wheels, monolithic.y_under_wheels, atol=1e-4)
+    middle = len(iterative.t) // 2  # the wheel at midspan: under the wheel is the midspan deflection
+    assert iterative.x[middle] == pytest.approx(case.span / 2)
+    assert iterative.y_under_wheels[0, middle] == pytest.approx(iterative.y_coupled[middle], abs=1e-12)
+    assert iterative.y_under_wheels[0, 0] == pytest.approx(0.0, abs=1e-12)  # at the support
