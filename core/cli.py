@@ -302,10 +302,8 @@ def _sweep(args) -> int:
 
     values = {field: parse_values(option, getattr(args, field)) for option, (field, _) in CASE_OPTIONS.items()}
     base = Case(**{name: float(column[0]) for name, column in values.items()}, modes=args.modes)
-    for name, column in values.items():  # every value is checked before any is solved
-        for value in column:
-            base.replace(**{name: float(value)})
     started = time.perf_counter()
+    # sweep() builds, and so checks, every case before it solves any
     table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr))
     seconds = time.perf_counter() - started
     if args.csv is not None:

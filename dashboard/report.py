@@ -78,7 +78,7 @@ def _figure(element) -> figure:
     return model
 
 
-def _gamma_explorer(result) -> tuple[column, list[float]]:
+def _gamma_explorer(result) -> column:
     """Deflection and σ_ε for other frequency ratios, precomputed, behind a Bokeh slider."""
     case = result.case
     states = []
@@ -120,7 +120,7 @@ def _gamma_explorer(result) -> tuple[column, list[float]]:
     label = Div(text=_state_label(GAMMA_STATES[start], first))
     swap = CustomJS(args=dict(source=source, label=label, states=states, start=float(GAMMA_STATES[0])), code=SWAP_JS)
     slider.js_on_change("value", swap)
-    return column(slider, label, plot, sizing_mode="stretch_width"), [s["sigma"] for s in states]
+    return column(slider, label, plot, sizing_mode="stretch_width")
 
 
 def _state_label(gamma: float, state: dict) -> str:
@@ -157,7 +157,7 @@ def render_report(
         "loads": _figure(plots.loads(frame)),
         "convergence": _figure(plots.convergence(frame)),
     }
-    explorer, _ = _gamma_explorer(result)
+    explorer = _gamma_explorer(result)
     studies = studies or {}
     study_figures = {f"study{index}": _figure(element) for index, element in enumerate(studies.values())}
     models = {**figures, "gamma": explorer, **study_figures}
