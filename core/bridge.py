@@ -106,26 +106,15 @@ class ModalBridge:
         omega_1 = check_number("omega_1", omega_1, 0, low_open=True)
         modes = check_integer("modes", modes, 1, 50)
         n = np.arange(1, modes + 1)
-        wavenumbers = n * np.pi / span
-
-        def on_span(x):
-            x = np.asarray(x, dtype=float)
-            return (x >= 0) & (x <= span)
-
-        def shape(x):
-            return np.where(on_span(x), np.sin(np.multiply.outer(wavenumbers, x)), 0.0)
-
-        def slope(x):
-            factor = wavenumbers.reshape(-1, *[1] * np.ndim(x))
-            return np.where(on_span(x), factor * np.cos(np.multiply.outer(wavenumbers, x)), 0.0)
+        shapes = _SineShapes(span, n * np.pi / span)
 
         return cls(
             span=span,
             frequencies=n**2 * omega_1,
             damping=np.full(modes, damping, dtype=float),
             modal_masses=np.full(modes, mass_per_length * span / 2),
-            shape=shape,
-            slope=slope,
+            shape=shapes,
+            slope=shapes.derivative(),
             name=f"simply supported, L = {span:g} m, {modes} modes",
             supports=(0.0, span),
         )
@@ -164,7 +153,8 @@ class ModalBridge:
         nodes, masses = nodes * total, masses * mass_per_length * total
         nodal = nodal * np.array([1.0, 1.0 / total])
         frequencies *= omega_1 / frequencies[0]
-        shape, slope = _hermite_shapes(nodes, nodal)
+        shape = _HermiteShapes(nodes, nodal)
+        slope = shape.derivative()
         supports = np.concatenate([[0.0], np.cumsum(spans)])
         longest = int(np.argmax(spans))
         count = len(spans)
@@ -216,19 +206,8 @@ class ModalBridge:
             raise ValueError(f"shapes must have one column per station: {len(x)}; got {shapes.shape[1]}")
         if not np.all(np.isfinite(shapes)):
             raise ValueError("shapes must be finite")
-        spline = CubicSpline(x, shapes, axis=1)
-        derivative = spline.derivative()
-
-        def inside(x_query):
-            x_query = np.asarray(x_query, dtype=float)
-            return (x_query >= x[0]) & (x_query <= x[-1])
-
-        def shape(x_query):
-            return np.where(inside(x_query), spline(np.clip(x_query, x[0], x[-1])), 0.0)
-
-        def slope(x_query):
-            return np.where(inside(x_query), derivative(np.clip(x_query, x[0], x[-1])), 0.0)
-
+        shape = _SplineShapes(CubicSpline(x, shapes, axis=1), float(x[0]), float(x[-1]))
+        slope = shape.derivative()
         return cls(span, frequencies, damping, modal_masses, shape, slope, name, response_point)
 
     def static_response(self, point: float, positions: np.ndarray, loads: np.ndarray) -> np.ndarray:
@@ -293,17 +272,62 @@ def _continuous_modes(spans: np.ndarray, mass_per_length: float, modes: int):
     return nodes, np.sqrt(squared), nodal, masses
 
 
-def _hermite_shapes(nodes: np.ndarray, nodal: np.ndarray) -> tuple[ShapeFunction, ShapeFunction]:
-    """φ_n(x) and dφ_n/dx from nodal displacements and rotations, cubic on each element."""
-    lengths = np.diff(nodes)
+# Shape functions are small classes, not closures, so that a bridge (and a result holding it)
+# pickles: the dashboard's worker processes and Dask ship them between processes.
 
-    def evaluate(x, derivative: bool):
+
+class _SineShapes:
+    """φ_n = sin(k_n x) on [0, L] (or its slope k_n cos(k_n x)), zero off the span."""
+
+    def __init__(self, span: float, wavenumbers: np.ndarray, slope: bool = False):
+        self.span, self.wavenumbers, self.slope = span, wavenumbers, slope
+
+    def derivative(self) -> _SineShapes:
+        return _SineShapes(self.span, self.wavenumbers, slope=True)
+
+    def __call__(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        on_span = (x >= 0) & (x <= self.span)
+        phase = np.multiply.outer(self.wavenumbers, x)
+        if not self.slope:
+            return np.where(on_span, np.sin(phase), 0.0)
+        factor = self.wavenumbers.reshape(-1, *[1] * np.ndim(x))
+        return np.where(on_span, factor * np.cos(phase), 0.0)
+
+
+class _SplineShapes:
+    """Tabulated shapes through a cubic spline (or its derivative), zero outside the stations."""
+
+    def __init__(self, spline, first: float, last: float):
+        self.spline, self.first, self.last = spline, first, last
+
+    def derivative(self) -> _SplineShapes:
+        return _SplineShapes(self.spline.derivative(), self.first, self.last)
+
+    def __call__(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        inside = (x >= self.first) & (x <= self.last)
+        return np.where(inside, self.spline(np.clip(x, self.first, self.last)), 0.0)
+
+
+class _HermiteShapes:
+    """φ_n(x) (or dφ_n/dx) from nodal displacements and rotations, cubic on each element."""
+
+    def __init__(self, nodes: np.ndarray, nodal: np.ndarray, slope: bool = False):
+        self.nodes, self.nodal, self.slope = nodes, nodal, slope
+
+    def derivative(self) -> _HermiteShapes:
+        return _HermiteShapes(self.nodes, self.nodal, slope=True)
+
+    def __call__(self, x) -> np.ndarray:
+        nodes, nodal = self.nodes, self.nodal
+        lengths = np.diff(nodes)
         x = np.asarray(x, dtype=float)
         flat = x.ravel()
         element = np.clip(np.searchsorted(nodes, flat, side="right") - 1, 0, len(lengths) - 1)
         h = lengths[element]
         s = np.clip((flat - nodes[element]) / h, 0.0, 1.0)
-        if derivative:
+        if self.slope:
             basis = np.stack([(-6 * s + 6 * s**2) / h, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / h, -2 * s + 3 * s**2])
         else:
             basis = np.stack(
@@ -314,5 +338,3 @@ def _hermite_shapes(nodes: np.ndarray, nodal: np.ndarray) -> tuple[ShapeFunction
                   + basis[3] * right[..., 1])  # fmt: skip
         on_span = (flat >= nodes[0]) & (flat <= nodes[-1])
         return np.where(on_span, values, 0.0).reshape(nodal.shape[0], *x.shape)
-
-    return (lambda x: evaluate(x, False)), (lambda x: evaluate(x, True))

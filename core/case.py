@@ -41,29 +41,17 @@ from dataclasses import dataclass, fields
 from functools import cached_property
 
 from .bridge import ModalBridge
-from .crossing import MAX_APPROACH, Crossing
+from .crossing import Crossing
 from .modes_file import ModeTable
+from .parameters import NONDIMENSIONAL, PARAMETERS
 from .profile import Smooth, Step
-from .roughness import MAX_PATCH, ROUGHNESS, ProfileTable, rough_profile
-from .validation import check_choice, check_integer, check_number
+from .roughness import ROUGHNESS, ProfileTable, rough_profile
+from .validation import check_choice, check_number
 from .vehicle import LumpedVehicle
 from .vehicles import VEHICLES, bounce_mode, scaled, total_mass, vehicle
 
-# name: (low, high, low_open, high_open)
-RANGES = {
-    "alpha": (0.0, 2.0, True, False),
-    "gamma": (0.0, 10.0, True, False),
-    "kappa": (0.0, 10.0, True, False),
-    "zeta_v": (0.0, 1.0, False, True),
-    "zeta_b": (0.0, 1.0, False, True),
-    "bump": (0.0, 100.0, False, False),
-    "span": (0.0, None, True, False),
-    "mass_per_length": (0.0, None, True, False),
-    "omega_1": (0.0, None, True, False),
-    "gravity": (0.0, None, True, False),
-}
-MODES_RANGE = (1, 20)
-NONDIMENSIONAL = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
+VALIDATED = (*NONDIMENSIONAL, "span", "mass_per_length", "omega_1", "gravity")
+MODES_RANGE = (PARAMETERS["modes"].low, PARAMETERS["modes"].high)
 MAX_SPANS = 10
 
 
@@ -126,14 +114,10 @@ class Case:
             object.__setattr__(self, "mass_per_length", 2 * table.unit_first_mass() / table.span)
             if table.damping is not None:
                 object.__setattr__(self, "zeta_b", table.damping[0])
-        for name, (low, high, low_open, high_open) in RANGES.items():
-            value = check_number(name, getattr(self, name), low, high, low_open=low_open, high_open=high_open)
-            object.__setattr__(self, name, value)
-        object.__setattr__(self, "modes", check_integer("modes", self.modes, *MODES_RANGE))
+        for name in (*VALIDATED, "modes", "seed", "tyre_patch", "approach"):
+            object.__setattr__(self, name, PARAMETERS[name].check(getattr(self, name)))
         check_choice("vehicle", self.vehicle, tuple(VEHICLES))
         check_choice("roughness", self.roughness, ROUGHNESS)
-        object.__setattr__(self, "seed", check_integer("seed", self.seed, 0, 2**32 - 1))
-        object.__setattr__(self, "tyre_patch", check_number("tyre_patch", self.tyre_patch, 0, MAX_PATCH))
         spans = tuple(self.spans) if isinstance(self.spans, (tuple, list)) else (self.spans,)
         if not 1 <= len(spans) <= MAX_SPANS:
             raise ValueError(f"spans = {spans!r} must list 1 to {MAX_SPANS} relative span lengths")
@@ -141,7 +125,6 @@ class Case:
             check_number(f"spans[{i}]", length, 0, low_open=True)
         total = sum(spans)
         object.__setattr__(self, "spans", tuple(float(length) / total for length in spans))
-        object.__setattr__(self, "approach", check_number("approach", self.approach, 0, MAX_APPROACH))
         road = self.measured_profile
         if road is not None:
             if not isinstance(road, ProfileTable):
@@ -189,13 +172,12 @@ class Case:
         beyond : the fields vehicle, spans, roughness, seed, tyre_patch (see the class);
             vehicle_mass is then the total mass and vehicle_frequency its body-bounce mode's
         """
-        span = check_number("span", span, 0, low_open=True)
-        mass_per_length = check_number("mass_per_length", mass_per_length, 0, low_open=True)
-        bridge_frequency = check_number("bridge_frequency", bridge_frequency, 0, low_open=True)
-        vehicle_mass = check_number("vehicle_mass", vehicle_mass, 0, low_open=True)
-        vehicle_frequency = check_number("vehicle_frequency", vehicle_frequency, 0, low_open=True)
-        speed = check_number("speed", speed, 0, low_open=True)
-        step_height = check_number("step_height", step_height, 0)
+        span, mass_per_length, bridge_frequency, vehicle_mass, vehicle_frequency, speed, step_height = (
+            PARAMETERS[name].check(value) for name, value in (
+                ("span", span), ("mass_per_length", mass_per_length), ("bridge_frequency", bridge_frequency),
+                ("vehicle_mass", vehicle_mass), ("vehicle_frequency", vehicle_frequency), ("speed", speed),
+                ("step_height", step_height))
+        )  # fmt: skip
         omega_1 = 2 * math.pi * bridge_frequency
         smooth = cls(
             alpha=math.pi * speed / (omega_1 * span),
@@ -214,7 +196,7 @@ class Case:
         if "spans" in beyond:  # κ is against M_1 of the continuous beam
             smooth = smooth.replace(kappa=vehicle_mass / smooth.first_modal_mass)
         bump = step_height / smooth.static_deflection
-        check_number("step_height / static deflection (bump)", bump, *RANGES["bump"][:2])
+        PARAMETERS["bump"].check(bump, "step_height / static deflection (bump)")
         return smooth.replace(bump=bump)
 
     def replace(self, **changes) -> Case:

@@ -1,8 +1,8 @@
 """The ``vbi`` command line.
 
-Exit status: 0 on success, 2 for invalid input or an unwritable output, 3 when
-the coupling iteration did not converge (the results are still reported), and
-1 for an internal error.
+Exit status: 0 on success, 2 for invalid input or an unwritable output (a file or
+standard output), 3 when the coupling iteration did not converge (the results are
+still reported), 130 when interrupted (Ctrl-C), and 1 for an internal error.
 """
 
 from __future__ import annotations
@@ -24,12 +24,13 @@ from .case import Case
 from .files import write_atomically
 from .guideline import THRESHOLD
 from .modes_file import read_modes
+from .parameters import PARAMETERS
 from .results import Result
 from .roughness import ROUGHNESS, read_profile_table
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, simulate
 from .vehicles import VEHICLES
 
-EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED = 1, 2, 3
+EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
 CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
 CASE_OPTIONS = {  # option: (Case field, help)
     "--alpha": ("alpha", "speed parameter α = πV/(ω₁L); 0 < α ≤ 2 (paper: 0.05–0.20)"),
@@ -135,11 +136,18 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def check_options(args, names) -> None:
+    """Check each named option against the parameter table, naming the flag as typed (``--span``)."""
+    for name in names:
+        parameter = PARAMETERS[name]
+        parameter.check(getattr(args, name), parameter.option)
+
+
 def case_from_args(args) -> Case:
     """The Case the parsed options describe (raises ValueError for bad values)."""
+    check_options(args, (*CASE_FIELDS, "span", "mass_per_length", "bridge_frequency", "modes", "seed", "tyre_patch",
+                         "approach"))  # fmt: skip
     frequency = args.bridge_frequency
-    if not (math.isfinite(frequency) and frequency > 0):
-        raise ValueError(f"bridge_frequency = {frequency:g} is out of range; expected a finite number > 0")
     case = Case(
         **{field: getattr(args, field) for field, _ in CASE_OPTIONS.values()},
         modes=args.modes,
@@ -272,12 +280,41 @@ def build_parser() -> argparse.ArgumentParser:
     serve = commands.add_parser(
         "serve",
         help="start the interactive dashboard",
-        description="Serve the dashboard with `panel serve`; open the printed address in a browser.",
+        description="Serve the dashboard with `panel serve`; open the printed address in a browser. By default "
+        "only this machine can connect (127.0.0.1).",
+        epilog="For a lecture hall: listen on this machine's address on the room's network, e.g. "
+        "`vbi serve --address 192.168.1.20`, and students open http://192.168.1.20:5006/app. "
+        "With --address 0.0.0.0 (every interface) also say which address students will type: "
+        "--allow-websocket-origin 192.168.1.20:5006 (repeatable; `hostname -I` lists this machine's addresses). "
+        "The browser's page must come from an allowed origin, or the server refuses its connection.",
     )
     serve.add_argument("--port", type=_integer, default=5006, help="port, 1–65535 [default: %(default)s]")
     serve.add_argument("--address", default="127.0.0.1", help="address to listen on [default: %(default)s]")
+    serve.add_argument("--allow-websocket-origin", action="append", default=[], metavar="HOST[:PORT]",
+                       help="an address browsers will use to reach the server (repeatable); derived from --address "
+                       "unless that is a wildcard such as 0.0.0.0")  # fmt: skip
     serve.add_argument("--show", action="store_true", help="open a browser tab")
     return parser
+
+
+WILDCARDS = ("0.0.0.0", "::", "")
+
+
+def serve_origins(address: str, port: int, given: list[str]) -> list[str]:
+    """The websocket origins ``HOST:PORT`` to allow, from ``--allow-websocket-origin`` or the address."""
+    if given:
+        return [origin if ":" in origin.rsplit("]", 1)[-1] else f"{origin}:{port}" for origin in given]
+    if address in WILDCARDS:
+        raise ValueError(
+            f"--address {address or '(empty)'} listens on every interface, so the address students will type "
+            f"cannot be guessed: add --allow-websocket-origin HOST:{port} with this machine's address on the "
+            "room's network (`hostname -I` lists them), or give that address as --address"
+        )
+    host = f"[{address}]" if ":" in address else address
+    origins = [f"{host}:{port}"]
+    if address == "127.0.0.1":
+        origins.append(f"localhost:{port}")
+    return origins
 
 
 def _serve(args) -> int:
@@ -288,14 +325,28 @@ def _serve(args) -> int:
     if spec is None or spec.origin is None:
         raise ValueError("the dashboard package is not installed; run: pip install -e .")
     app = Path(spec.origin).with_name("app.py")
-    origin = f"{args.address}:{args.port}"
-    command = [sys.executable, "-m", "panel", "serve", str(app), "--port", str(args.port),
-               "--address", args.address, "--allow-websocket-origin", origin]  # fmt: skip
+    origins = serve_origins(args.address, args.port, args.allow_websocket_origin)
+    command = [sys.executable, "-m", "panel", "serve", str(app), "--port", str(args.port), "--address", args.address]
+    for origin in origins:
+        command += ["--allow-websocket-origin", origin]
     if args.show:
         command.append("--show")
-    print(f"VBI Explorer dashboard: http://{origin}/app  (Ctrl+C to stop)", flush=True)
+    addresses = "  ".join(f"http://{origin}/app" for origin in origins if not origin.startswith("localhost:"))
+    print(f"VBI Explorer dashboard: {addresses}  (Ctrl+C to stop)", flush=True)
     # Become the server rather than its parent, so that stopping `vbi serve` stops the server.
     os.execv(sys.executable, command)
+
+
+class OutputError(Exception):
+    """Standard output could not be written (a closed pipe, a full disk)."""
+
+
+def emit(text: str) -> None:
+    """Print ``text`` to standard output; a failure there is an OutputError, not a file's error."""
+    try:
+        print(text, flush=True)
+    except OSError as error:
+        raise OutputError(error.strerror or str(error)) from error
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
@@ -391,7 +442,7 @@ def _report(args) -> int:
         studies[f"Monte Carlo over {len(study)} roughness realisations"] = distribution(study)
     html = render_report(result, title=args.title, notes=args.notes, command=command, studies=studies)
     write_report(args.out, html)
-    print(f"wrote {args.out} ({len(html.encode()) / 1e6:.1f} MB)")
+    emit(f"wrote {args.out} ({len(html.encode()) / 1e6:.1f} MB)")
     return 0
 
 
@@ -425,7 +476,7 @@ def _sweep(args) -> int:
     seconds = time.perf_counter() - started
     if args.csv is not None:
         write_atomically(args.csv, table.to_csv)
-    print(format_sweep(table, seconds, args.csv))
+    emit(format_sweep(table, seconds, args.csv))
     return 0 if table["converged"].all() else EXIT_NOT_CONVERGED
 
 
@@ -458,7 +509,7 @@ def _figures(args) -> int:
 
     args.out.mkdir(parents=True, exist_ok=True)
     for path in write_figures(args.out, progress=_progress_bar(sys.stderr)):
-        print(f"wrote {path}")
+        emit(f"wrote {path}")
     return 0
 
 
@@ -469,9 +520,9 @@ def _run(args) -> int:
     if args.csv is not None:
         write_csv(args.csv, result.histories())
     if args.json:
-        print(json.dumps({**result.summary(), "version": __version__}, indent=2, ensure_ascii=False))
+        emit(json.dumps({**result.summary(), "version": __version__}, indent=2, ensure_ascii=False))
     else:
-        print(format_summary(result))
+        emit(format_summary(result))
     return 0 if result.converged else EXIT_NOT_CONVERGED
 
 
@@ -488,11 +539,20 @@ def _monte_carlo(args) -> int:
                    "converged": study.converged.astype(int), "iterations": study.iterations}  # fmt: skip
         write_csv(args.csv, columns)
     if args.json:
-        print(json.dumps({"case": case_command(case, {}), **study.statistics(), "version": __version__}, indent=2,
-                         ensure_ascii=False))  # fmt: skip
+        emit(json.dumps({"case": case_command(case, {}), **study.statistics(), "version": __version__}, indent=2,
+                        ensure_ascii=False))  # fmt: skip
     else:
-        print(format_monte_carlo(study))
+        emit(format_monte_carlo(study))
     return 0 if study.converged.all() else EXIT_NOT_CONVERGED
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so that Python's flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -501,6 +561,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         commands = {"serve": _serve, "report": _report, "run": _run, "sweep": _sweep, "figures": _figures}
         return commands[args.command](args)
+    except KeyboardInterrupt:
+        print(f"\nvbi {args.command}: interrupted; no partial output was written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except OutputError as error:
+        _silence_stdout()
+        print(f"vbi {args.command}: error: cannot write to standard output: {error}", file=sys.stderr)
     except ValueError as error:
         print(f"vbi {args.command}: error: {error}", file=sys.stderr)
     except OSError as error:

@@ -195,18 +195,28 @@ def _step_maps(grid: Grid, starts: np.ndarray, widths: np.ndarray) -> tuple[np.n
     return combined[:, :, :size] + np.eye(size), combined[:, :, size]
 
 
+CHUNK_BYTES = 16 * 2**20  # working memory for one chunk of step matrices
+
+
+def chunk_steps(size: int) -> int:
+    """Steps whose Gauss–Legendre matrices are built together: about CHUNK_BYTES of the ~12 arrays of
+    (steps, size, size) floats that :func:`_step_maps` holds at once."""
+    return max(16, CHUNK_BYTES // (12 * 8 * size * size))
+
+
 def solve_monolithic(grid: Grid) -> CoupledSolution:
     """Integrate the coupled equations on ``grid`` with the Gauss–Legendre method.
 
     A step at entry reaches each wheel at its own time; an interval in which that
-    falls is split there, so that the impulse is applied when it happens.
+    falls is split there, so that the impulse is applied when it happens. The step
+    matrices are built a chunk of steps at a time, so memory grows with the samples
+    times the states, not with their square.
     """
     crossing, t, dt = grid.crossing, grid.t, grid.dt
     bridge, vehicle = crossing.bridge, crossing.vehicle
     modes, dofs = bridge.modes, vehicle.mass.shape[0]
     size = 2 * (modes + dofs)
     steps = len(t) - 1
-    transition, increment = _step_maps(grid, t[:-1], np.full(steps, dt))
 
     # Sudden rises under each tyre at its entry become velocity jumps (impulses).
     jumps = np.zeros((steps + 1, size))
@@ -223,24 +233,32 @@ def solve_monolithic(grid: Grid) -> CoupledSolution:
             jumps[min(index, steps)] += jump
         else:
             inside.setdefault(index, []).append((float(time), jump))
-    for index, events in inside.items():  # compose the split pieces of each such interval
-        events.sort(key=lambda event: event[0])
-        edges = np.array([t[index], *(time for time, _ in events), t[index + 1]])
-        pieces, offsets = _step_maps(grid, edges[:-1], np.diff(edges))
-        combined, offset = pieces[0], offsets[0]
-        for (_, jump), piece, piece_offset in zip(events, pieces[1:], offsets[1:], strict=True):
-            combined, offset = piece @ combined, piece @ (offset + jump) + piece_offset
-        transition[index], increment[index] = combined, offset
 
     states = np.empty((steps + 1, size))
     state = jumps[0].copy()
     states[0] = state
-    for k in range(steps):
-        state = transition[k] @ state + increment[k] + jumps[k + 1]
-        states[k + 1] = state
+    chunk = chunk_steps(size)
+    for first in range(0, steps, chunk):
+        last = min(first + chunk, steps)
+        transition, increment = _step_maps(grid, t[first:last], np.full(last - first, dt))
+        for index in (i for i in inside if first <= i < last):  # compose the split pieces of such an interval
+            events = sorted(inside[index], key=lambda event: event[0])
+            edges = np.array([t[index], *(time for time, _ in events), t[index + 1]])
+            pieces, offsets = _step_maps(grid, edges[:-1], np.diff(edges))
+            combined, offset = pieces[0], offsets[0]
+            for (_, jump), piece, piece_offset in zip(events, pieces[1:], offsets[1:], strict=True):
+                combined, offset = piece @ combined, piece @ (offset + jump) + piece_offset
+            transition[index - first], increment[index - first] = combined, offset
+        for k in range(first, last):
+            state = transition[k - first] @ state + increment[k - first] + jumps[k + 1]
+            states[k + 1] = state
 
-    _, _, load_gain, load_offset = _coupled_system(grid, t)
-    loads = (vehicle.static_loads[None, :] + load_offset + np.einsum("tws,ts->tw", load_gain, states)).T
+    loads = np.empty((vehicle.wheels, len(t)))
+    for first in range(0, len(t), chunk):
+        last = min(first + chunk, len(t))
+        _, _, load_gain, load_offset = _coupled_system(grid, t[first:last])
+        loads[:, first:last] = (vehicle.static_loads[None, :] + load_offset
+                                + np.einsum("tws,ts->tw", load_gain, states[first:last])).T  # fmt: skip
     deflection = states[:, :modes] @ grid.point_shape
     under = np.einsum("nwk,kn->wk", grid.shapes, states[:, :modes])
     return CoupledSolution(loads, deflection, under, True, 0, (), "direct solve (Gauss–Legendre, order 4)")

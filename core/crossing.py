@@ -125,13 +125,18 @@ class Crossing:
             )
         return intervals + 1
 
+    def approach_samples(self, time_step: float | None = None) -> int:
+        """Samples on the approach, before the entry, at the grid's step."""
+        step = self.duration / (self.sample_count(time_step) - 1)
+        return int(np.ceil(self.approach / self.speed / step - 1e-9))
+
     def grid(self, time_step: float | None = None) -> Grid:
         """Sample the crossing on a uniform grid no coarser than ``time_step`` (s).
 
         The grid runs from the start of the approach; one sample falls on t = 0, the entry.
         """
         t = np.linspace(0.0, self.duration, self.sample_count(time_step))
-        lead = int(np.ceil(self.approach / self.speed / (t[1] - t[0]) - 1e-9))
+        lead = self.approach_samples(time_step)
         if lead + len(t) > MAX_SAMPLES:
             raise ValueError(
                 f"the approach of {self.approach:g} m adds {lead} samples; at most {MAX_SAMPLES} are allowed in all: "

@@ -10,18 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .parameters import STUDIED_RANGES
+
 THRESHOLD = 0.05  # σ_ε above which interaction is deemed important
 
-# Table 3: the ranges the paper studied.
-STUDIED_RANGES = {
-    "alpha": (0.05, 0.20),
-    "gamma": (0.5, 2.0),
-    "kappa": (0.16, 0.64),
-    "zeta_v": (0.01, 0.20),
-    "zeta_b": (0.01, 0.05),
-    "bump": (0.0, 10.0),
-}
-
+__all__ = ["STUDIED_RANGES", "THRESHOLD", "Guideline", "guideline"]
 
 @dataclass(frozen=True)
 class Guideline:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import budget
 from .case import Case
 from .coupling import UPDATES, iterate, solve_monolithic
 from .crossing import Crossing
@@ -25,6 +26,7 @@ def simulate(
     max_iterations: int = DEFAULT_MAX_ITERATIONS,
     update: str = "average",
     time_step: float | None = None,
+    memory_budget: int = budget.MEMORY_BUDGET,
 ) -> Result:
     """Simulate a non-dimensional :class:`Case` (default: the paper's Fig. 4 case).
 
@@ -38,13 +40,14 @@ def simulate(
     update : "average" (the paper's) or "anderson" (accelerated)
     time_step : float, optional; the sample interval (s), by default chosen from the
         fastest mode (see :meth:`Crossing.default_time_step`)
+    memory_budget : int, bytes; a case whose estimated peak memory exceeds it is refused
+        before it is solved (see :mod:`core.budget`)
     """
     case = Case() if case is None else case
     if not isinstance(case, Case):
         raise ValueError(f"case = {case!r} is not a Case")
-    result = simulate_crossing(
-        case.crossing(), method, tol, max_iterations=max_iterations, update=update, time_step=time_step
-    )
+    result = simulate_crossing(case.crossing(), method, tol, max_iterations=max_iterations, update=update,
+                               time_step=time_step, memory_budget=memory_budget)  # fmt: skip
     verdict = guideline(case.alpha, case.gamma, case.kappa, case.zeta_v, case.zeta_b, case.bump, case.beyond_paper)
     return Result(**{**result.__dict__, "case": case, "guideline": verdict})
 
@@ -57,6 +60,7 @@ def simulate_crossing(
     max_iterations: int = DEFAULT_MAX_ITERATIONS,
     update: str = "average",
     time_step: float | None = None,
+    memory_budget: int = budget.MEMORY_BUDGET,
 ) -> Result:
     """Simulate any :class:`Crossing` of a modal bridge by a lumped vehicle.
 
@@ -66,6 +70,7 @@ def simulate_crossing(
     check_choice("update", update, UPDATES)
     tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
+    budget.check(budget.cost(crossing, method, update, time_step), memory_budget)
     grid = crossing.grid(time_step)
 
     static_loads = np.repeat(crossing.vehicle.static_loads[:, None], len(grid.t), axis=1)

@@ -10,23 +10,25 @@ so a batched result equals the single-case result (tests hold them to 1e-6).
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Iterable
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import fft as sp_fft
 
-from .case import NONDIMENSIONAL, Case
+from .case import Case
 from .convolution import _sharpen, exponential_kernels
 from .guideline import THRESHOLD, guideline
+from .parameters import NONDIMENSIONAL, PARAMETERS
 from .results import error_measures
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, simulate
 from .validation import check_integer, check_number
 
 COLUMNS = (*NONDIMENSIONAL, "std_error", "max_error", "converged", "iterations")
 BATCH = 96  # cases per batch: large enough to amortise numpy's call overhead, small enough for the cache
+MAX_CASES = 100_000  # a study's size, checked before anything is allocated
 _DIVERGED = 1e8
 
 
@@ -42,13 +44,15 @@ def parse_values(name: str, text: str) -> np.ndarray:
             count = int(parts[2])
         except ValueError:
             raise ValueError(f"{name} = {text!r}: COUNT {parts[2]!r} is not an integer") from None
-        if count < 1:
-            raise ValueError(f"{name} = {text!r}: COUNT must be at least 1; got {count}")
+        if not 1 <= count <= MAX_CASES:
+            raise ValueError(f"{name} = {text!r}: COUNT must be from 1 to {MAX_CASES:,}; got {count:,}")
         if stop < start:
             raise ValueError(f"{name} = {text!r}: STOP ({stop:g}) is less than START ({start:g})")
         if count == 1 and stop != start:
             raise ValueError(f"{name} = {text!r}: a range of one value needs START = STOP")
         return np.linspace(start, stop, count)
+    if text.count(",") >= MAX_CASES:
+        raise ValueError(f"{name} lists more than {MAX_CASES:,} values")
     values = [_float(name, part, text) for part in text.split(",")]
     if not values:
         raise ValueError(f"{name} is empty; give a value, a comma list or START:STOP:COUNT")
@@ -101,6 +105,74 @@ class SweepTable:
 
 
 SWEEPABLE = (*NONDIMENSIONAL, "seed")
+TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.2–1 s of solving
+
+
+@dataclass(frozen=True, eq=False)
+class StudyGrid:
+    """The cartesian product of some parameters' values over a base case, in row order (the last
+    parameter varying fastest). Cases are built on demand, a chunk at a time, never all at once.
+
+    Attributes
+    ----------
+    base : Case, the fixed values
+    names : tuple of str, the swept parameters, in :data:`SWEEPABLE` order
+    axes : tuple of ndarray, each parameter's values
+    """
+
+    base: Case
+    names: tuple[str, ...]
+    axes: tuple[np.ndarray, ...]
+
+    @classmethod
+    def of(cls, base: Case, values: dict[str, Iterable[float]]) -> StudyGrid:
+        """Check the names, the size (at most MAX_CASES) and every value's range, before building any case."""
+        unknown = set(values) - set(SWEEPABLE)
+        if unknown:
+            listed = ", ".join(sorted(unknown))
+            raise ValueError(f"unknown sweep parameter(s) {listed}; expected {', '.join(SWEEPABLE)}")
+        names = tuple(name for name in SWEEPABLE if name in values)
+        axes = []
+        for name in names:
+            raw = values[name]
+            axis = np.atleast_1d(np.asarray(raw if hasattr(raw, "__len__") else list(raw)))
+            if axis.ndim != 1 or len(axis) == 0:
+                raise ValueError(f"{name} needs at least one value")
+            if name == "seed":
+                if not np.issubdtype(axis.dtype, np.integer):
+                    raise ValueError(f"seed values must be integers; got {axis[:3]!r}")
+                axis = axis.astype(np.int64)
+            else:
+                axis = axis.astype(float)
+                if not np.all(np.isfinite(axis)):
+                    raise ValueError(f"{name} has a value that is not finite: {axis[~np.isfinite(axis)][0]}")
+            for extreme in (axis.min(), axis.max()):
+                PARAMETERS[name].check(extreme.item())
+            axes.append(axis)
+        check_size(dict(zip(names, axes, strict=True)))
+        return cls(base, names, tuple(axes))
+
+    def __len__(self) -> int:
+        return math.prod(len(axis) for axis in self.axes)
+
+    def values(self, name: str, rows: np.ndarray) -> np.ndarray:
+        """The value of parameter ``name`` in each of ``rows``."""
+        if name not in self.names:
+            return np.full(len(rows), getattr(self.base, name))
+        index = self.names.index(name)
+        shape = tuple(len(axis) for axis in self.axes)
+        return self.axes[index][np.unravel_index(rows, shape)[index]]
+
+    def cases(self, rows: np.ndarray) -> list[Case]:
+        """The cases of ``rows``."""
+        columns = [self.values(name, rows).tolist() for name in self.names]
+        return [self.base.replace(**dict(zip(self.names, point, strict=True))) for point in zip(*columns, strict=True)]
+
+    def task_size(self) -> int:
+        """Cases per task when the study is split across processes: about TASK_WORK of solving each."""
+        crossing = self.base.crossing()
+        work = crossing.sample_count() * (crossing.bridge.modes + crossing.vehicle.wheels**2)
+        return int(np.clip(TASK_WORK // max(work, 1), 1, 1024))
 
 
 def grid_cases(base: Case, values: dict[str, Iterable[float]]) -> list[Case]:
@@ -108,17 +180,20 @@ def grid_cases(base: Case, values: dict[str, Iterable[float]]) -> list[Case]:
 
     Besides the six parameters, ``seed`` may be swept: that is a Monte Carlo study.
     """
-    unknown = set(values) - set(SWEEPABLE)
-    if unknown:
-        listed = ", ".join(sorted(unknown))
-        raise ValueError(f"unknown sweep parameter(s) {listed}; expected {', '.join(SWEEPABLE)}")
-    names = [name for name in SWEEPABLE if name in values]
-    kinds = [int if name == "seed" else float for name in names]
-    axes = [np.atleast_1d(np.asarray(values[name], dtype=kind)) for name, kind in zip(names, kinds, strict=True)]
-    return [
-        base.replace(**{name: kind(value) for name, kind, value in zip(names, kinds, point, strict=True)})
-        for point in itertools.product(*axes)
-    ]
+    grid = StudyGrid.of(base, values)
+    return grid.cases(np.arange(len(grid)))
+
+
+def check_size(values: dict[str, np.ndarray]) -> int:
+    """The number of cases in the grid of ``values``, or ValueError when it exceeds MAX_CASES."""
+    total = math.prod(len(axis) for axis in values.values())
+    if total > MAX_CASES:
+        sizes = " × ".join(f"{len(axis):,} {name}" for name, axis in values.items() if len(axis) > 1)
+        raise ValueError(f"the study has {total:,} cases ({sizes}); at most {MAX_CASES:,} are allowed")
+    return total
+
+
+OUTPUTS = ("std_error", "max_error", "converged", "iterations")
 
 
 def sweep(
@@ -129,6 +204,8 @@ def sweep(
     max_iterations: int = DEFAULT_MAX_ITERATIONS,
     progress: Callable[[int, int], None] | None = None,
     cancelled: Callable[[], bool] | None = None,
+    executor: Executor | None = None,
+    pending: int | None = None,
 ) -> SweepTable:
     """Solve every case of a grid with the paper's iteration, in batches.
 
@@ -138,24 +215,88 @@ def sweep(
         Parameter name → values to sweep; parameters not named keep ``base``'s value.
     base : Case, optional; the fixed values (default: the paper's Fig. 4 case)
     tol, max_iterations : as for :func:`core.simulate`
-    progress : callable(done, total), optional; called after each batch
-    cancelled : callable() → bool, optional; checked before each batch. When it
+    progress : callable(done, total), optional; called after each batch (or task)
+    cancelled : callable() → bool, optional; checked before each batch (or task). When it
         returns true the sweep stops and the table holds the cases done, with
         ``complete`` false.
+    executor : concurrent.futures.Executor, optional; runs the study as tasks of
+        :meth:`StudyGrid.task_size` cases each (:func:`solve_rows`) in its workers, e.g. a
+        process pool. The table is the same, row for row, as in-process.
+    pending : int, optional; with an executor, at most this many tasks submitted and not yet
+        done (default: all), so that a shared pool serves others between them.
     """
     base = Case() if base is None else base
     tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
-    cases = grid_cases(base, values)
+    grid = StudyGrid.of(base, values)
+    if executor is None:
+        outputs, done = _solve_cases(grid.cases(np.arange(len(grid))), tol, max_iterations, progress, cancelled)
+    else:
+        outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending)
+    rows = np.flatnonzero(done)
+    columns = {name: grid.values(name, rows).astype(float) for name in NONDIMENSIONAL}
+    columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
+    columns["converged"] = outputs["converged"][rows]
+    columns["iterations"] = outputs["iterations"][rows].astype(int)
+    if "seed" in values:
+        columns["seed"] = grid.values("seed", rows).astype(int)
+    return SweepTable(columns, bool(done.all()), len(grid))
+
+
+def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: int) -> dict[str, np.ndarray]:
+    """One task of a distributed study: the outputs of ``rows`` of ``grid``, in that order."""
+    outputs, _ = _solve_cases(grid.cases(rows), tol, max_iterations, None, None)
+    return outputs
+
+
+def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending):
+    """Submit the grid's rows as tasks, at most ``pending`` at a time, and gather their outputs in row order."""
+    total = len(grid)
+    outputs = _empty_outputs(total)
+    done = np.zeros(total, dtype=bool)
+    size = grid.task_size()
+    tasks = [np.arange(start, min(start + size, total)) for start in range(0, total, size)]
+    waiting: dict[Future, np.ndarray] = {}
+    queue = iter(tasks)
+    try:
+        while True:
+            while (pending is None or len(waiting) < pending) and not (cancelled is not None and cancelled()):
+                rows = next(queue, None)
+                if rows is None:
+                    break
+                waiting[executor.submit(solve_rows, grid, rows, tol, max_iterations)] = rows
+            if not waiting:
+                break
+            finished, _ = wait(waiting, timeout=0.5, return_when=FIRST_COMPLETED)
+            for future in finished:
+                rows = waiting.pop(future)
+                for name, column in future.result().items():
+                    outputs[name][rows] = column
+                done[rows] = True
+            if finished and progress is not None:
+                progress(int(done.sum()), total)
+            if cancelled is not None and cancelled():
+                break
+    finally:
+        for future in waiting:
+            future.cancel()
+    return outputs, done
+
+
+def _empty_outputs(count: int) -> dict[str, np.ndarray]:
+    outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations")}
+    outputs["converged"] = np.zeros(count, dtype=bool)
+    return outputs
+
+
+def _solve_cases(cases, tol, max_iterations, progress, cancelled):
+    """Outputs for ``cases`` (and which were done), in batches of equal sample count where the batch applies."""
     samples = np.array([case.crossing().sample_count() for case in cases])
     order = np.argsort(samples, kind="stable")  # batches of equal sample count
-    outputs = {name: np.empty(len(cases)) for name in ("std_error", "max_error", "iterations")}
-    outputs["converged"] = np.zeros(len(cases), dtype=bool)
+    outputs = _empty_outputs(len(cases))
     done = np.zeros(len(cases), dtype=bool)
-    complete = True
     for start in range(0, len(cases), BATCH):
         if cancelled is not None and cancelled():
-            complete = False
             break
         chunk = order[start : start + BATCH]
         batchable = np.array([_batchable(cases[i]) for i in chunk], dtype=bool)
@@ -174,19 +315,9 @@ def sweep(
             done[i] = True
             if progress is not None:
                 progress(int(done.sum()), len(cases))
-        if cancelled is not None and cancelled() and not done[chunk].all():
-            complete = False
-            break
         if progress is not None:
             progress(int(done.sum()), len(cases))
-    rows = np.flatnonzero(done)
-    columns = {name: np.array([getattr(cases[i], name) for i in rows], dtype=float) for name in NONDIMENSIONAL}
-    columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
-    columns["converged"] = outputs["converged"][rows]
-    columns["iterations"] = outputs["iterations"][rows].astype(int)
-    if "seed" in values:
-        columns["seed"] = np.array([cases[i].seed for i in rows], dtype=int)
-    return SweepTable(columns, complete, len(cases))
+    return outputs, done
 
 
 def _batchable(case: Case) -> bool:

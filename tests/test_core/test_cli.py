@@ -61,14 +61,14 @@ def test_csv_has_the_contract_columns(tmp_path, capsys):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--alpha", "-1"], "alpha = -1 is out of range"),
-        (["--alpha", "nan"], "alpha = nan is not finite"),
-        (["--gamma", "inf"], "gamma = inf is not finite"),
-        (["--kappa", "0"], "kappa = 0 is out of range"),
-        (["--zeta-v", "1"], "zeta_v = 1 is out of range"),
-        (["--zeta-b", "-0.1"], "zeta_b = -0.1 is out of range"),
-        (["--bump", "-2"], "bump = -2 is out of range"),
-        (["--modes", "0"], "modes = 0 is out of range"),
+        (["--alpha", "-1"], "--alpha = -1 is out of range"),
+        (["--alpha", "nan"], "--alpha = nan is not finite"),
+        (["--gamma", "inf"], "--gamma = inf is not finite"),
+        (["--kappa", "0"], "--kappa = 0 is out of range"),
+        (["--zeta-v", "1"], "--zeta-v = 1 is out of range"),
+        (["--zeta-b", "-0.1"], "--zeta-b = -0.1 is out of range"),
+        (["--bump", "-2"], "--bump = -2 is out of range"),
+        (["--modes", "0"], "--modes = 0 is out of range"),
         (["--tol", "0"], "tol = 0 is out of range"),
         (["--method", "euler"], "invalid choice: 'euler'"),
         (["--alpha", "fast"], "'fast' is not a number"),
@@ -173,9 +173,10 @@ def test_realisations_print_the_distribution_and_write_one_row_each(tmp_path, ca
         (["run", "--modes-file", "missing.csv"], "modes file 'missing.csv' does not exist"),
         (["run", "--spans", "20,0"], "spans[1] = 0 is out of range"),
         (["run", "--realisations", "4"], "needs a rough road"),
-        (["run", "--roughness", "B", "--seed", "-1"], "seed = -1 is out of range"),
-        (["run", "--tyre-patch", "3"], "tyre_patch = 3 is out of range"),
+        (["run", "--roughness", "B", "--seed", "-1"], "--seed = -1 is out of range"),
+        (["run", "--tyre-patch", "3"], "--tyre-patch = 3 is out of range"),
     ],
+    ids=lambda value: value if isinstance(value, str) else " ".join(value),
 )
 def test_bad_model_options_are_one_clear_line(args, message, capsys):
     assert main(args) == 2

@@ -49,10 +49,11 @@ def test_grid_parser_reads_values_lists_and_ranges(text, expected):
 
 @pytest.mark.parametrize(
     "text, message",
-    [("2:1:5", r"STOP \(1\) is less than START \(2\)"), ("1:2:0", "COUNT must be at least 1"),
+    [("2:1:5", r"STOP \(1\) is less than START \(2\)"), ("1:2:0", "COUNT must be from 1 to 100,000; got 0"),
+     ("0.1:0.2:100000000000", "COUNT must be from 1 to 100,000; got 100,000,000,000"),
      ("1:2:x", "COUNT 'x' is not an integer"), ("1:2", "not a range"), ("a,b", "'a' is not a number"),
      ("nan", "is not finite"), ("1:2:1", "START = STOP")],
-    ids=["reversed", "count-zero", "count-text", "two-parts", "text", "nan", "one-value-two-ends"],
+    ids=["reversed", "count-zero", "count-huge", "count-text", "two-parts", "text", "nan", "one-value-two-ends"],
 )  # fmt: skip
 def test_grid_parser_rejects_bad_ranges(text, message):
     with pytest.raises(ValueError, match=message):

@@ -1,0 +1,67 @@
+"""What a solve will cost, known before it runs: time samples, states and peak memory.
+
+A case is refused up front, with the cause and the way out, when its estimated peak memory
+exceeds the budget. The estimate is linear in the samples, as the solvers are: per time sample
+about 256 + 220·modes + 90·wheels² bytes (the grid's mode shapes under each wheel, the modal
+filters' spectra, the vehicle's wheel-to-wheel filters), plus 480·wheels for the Anderson
+history, and 32 MB for the monolithic route's chunk of step matrices. The coefficients
+were fitted to peak RSS measured on both routes; they overestimate by 0–25 %.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+MEMORY_BUDGET = 2**30  # bytes over the interpreter's baseline, per solve
+_PER_SAMPLE = 256
+_PER_MODE = 220
+_PER_WHEEL_PAIR = 90
+_PER_WHEEL_ANDERSON = 480
+_MONOLITHIC = 32 * 2**20  # a chunk of step matrices and its temporaries (core.coupling.CHUNK_BYTES)
+
+
+@dataclass(frozen=True)
+class Cost:
+    """The size of one solve.
+
+    Attributes
+    ----------
+    samples : int, time samples on the grid (the approach included)
+    modes : int, bridge modes
+    wheels : int
+    states : int, first-order states of the coupled system, 2 (modes + vehicle dofs)
+    bytes : int, estimated peak memory (B)
+    """
+
+    samples: int
+    modes: int
+    wheels: int
+    states: int
+    bytes: int
+
+    @property
+    def megabytes(self) -> float:
+        return self.bytes / 2**20
+
+
+def cost(crossing, method: str = "iterative", update: str = "average", time_step: float | None = None) -> Cost:
+    """The estimated cost of solving ``crossing`` (a :class:`core.crossing.Crossing`) by ``method``."""
+    samples = crossing.sample_count(time_step) + crossing.approach_samples(time_step)
+    modes, wheels = crossing.bridge.modes, crossing.vehicle.wheels
+    per_sample = _PER_SAMPLE + _PER_MODE * modes + _PER_WHEEL_PAIR * wheels**2
+    if method == "iterative" and update == "anderson":
+        per_sample += _PER_WHEEL_ANDERSON * wheels
+    states = 2 * (modes + crossing.vehicle.mass.shape[0])
+    fixed = _MONOLITHIC if method == "monolithic" else 0
+    return Cost(samples, modes, wheels, states, samples * per_sample + fixed)
+
+
+def check(estimate: Cost, budget: int = MEMORY_BUDGET) -> Cost:
+    """``estimate`` if it fits ``budget`` (bytes), else ValueError naming the cause and the way out."""
+    if estimate.bytes <= budget:
+        return estimate
+    raise ValueError(
+        f"this case needs about {estimate.megabytes:,.0f} MB ({estimate.samples:,} time samples × "
+        f"{estimate.modes} modes and {estimate.wheels} wheels), over the budget of {budget / 2**20:,.0f} MB "
+        "per solve: raise the speed, use fewer modes, or shorten the approach"
+    )

@@ -1,0 +1,124 @@
+"""Every input's facts in one table: symbol, plain-language label, unit, accepted range, the paper's range.
+
+The Case, the command line's options and help, the dashboard's widgets, the plots and the
+reports all read this table, so that a range or a label is stated once.
+
+Accepted ranges are what the solver takes. The physical ones are generous bounds on real
+bridges and vehicles; they exist so that a mistyped value (``1e308`` kg/m) is refused by
+name instead of overflowing somewhere deeper. ``slider`` is the dashboard's default slider
+range and step, a presentation choice inside the accepted range.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .validation import check_integer, check_number
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One input.
+
+    Attributes
+    ----------
+    name : str, the field name in :class:`core.case.Case`
+    symbol : str, e.g. "α" (empty for physical inputs that have none)
+    label : str, plain language, e.g. "speed parameter"
+    unit : str, SI unit ("" for non-dimensional)
+    low, high : float or None, the accepted range
+    low_open, high_open : bool, whether the ends are excluded
+    studied : (low, high) or None, the range of the paper's Table 3
+    definition : str, e.g. "πV/(ω₁L)"
+    option : str, the command-line flag
+    integer : bool
+    slider : (low, high, step) or None, the dashboard's slider
+    """
+
+    name: str
+    symbol: str
+    label: str
+    unit: str
+    low: float | None
+    high: float | None
+    low_open: bool = False
+    high_open: bool = False
+    studied: tuple[float, float] | None = None
+    definition: str = ""
+    option: str = ""
+    integer: bool = False
+    slider: tuple[float, float, float] | None = None
+
+    def check(self, value, name: str | None = None):
+        """``value`` as a float (or int), or ValueError naming ``name`` (default: the field), value and range."""
+        name = name or self.name
+        if self.integer:
+            return check_integer(name, value, int(self.low), int(self.high))
+        return check_number(name, value, self.low, self.high, low_open=self.low_open, high_open=self.high_open)
+
+    @property
+    def accepted(self) -> str:
+        """The accepted range in words, e.g. "0 < α ≤ 2"."""
+        symbol = self.symbol or self.name
+        if self.low is not None and self.high is not None:
+            left, right = "<" if self.low_open else "≤", "<" if self.high_open else "≤"
+            unit = f" {self.unit}" if self.unit else ""
+            return f"{self.low:g} {left} {symbol} {right} {self.high:g}{unit}"
+        return f"{symbol} {'>' if self.low_open else '≥'} {self.low:g}"
+
+    @property
+    def title(self) -> str:
+        """Label with symbol and unit, e.g. "speed parameter α" or "span L (m)"."""
+        text = f"{self.label} {self.symbol}".strip()
+        return f"{text} ({self.unit})" if self.unit else text
+
+    def help(self) -> str:
+        """One line for the command line's help."""
+        parts = [self.title]
+        if self.definition:
+            parts[0] += f" = {self.definition}"
+        parts.append(self.accepted)
+        if self.studied:
+            parts.append(f"paper: {self.studied[0]:g}–{self.studied[1]:g}")
+        return "; ".join(parts)
+
+
+def _table(*parameters: Parameter) -> dict[str, Parameter]:
+    return {p.name: p for p in parameters}
+
+
+PARAMETERS = _table(
+    # The paper's six (eq. 12, Table 3).
+    Parameter("alpha", "α", "speed parameter", "", 0.0, 2.0, low_open=True, studied=(0.05, 0.20),
+              definition="πV/(ω₁L)", option="--alpha", slider=(0.01, 0.5, 0.005)),
+    Parameter("gamma", "γ", "frequency ratio", "", 0.0, 10.0, low_open=True, studied=(0.5, 2.0),
+              definition="ω_v/ω₁", option="--gamma", slider=(0.1, 4.0, 0.01)),
+    Parameter("kappa", "κ", "mass ratio", "", 0.0, 10.0, low_open=True, studied=(0.16, 0.64),
+              definition="m_v/M₁ (= 2m_v/(mL) on one span)", option="--kappa", slider=(0.01, 2.0, 0.01)),
+    Parameter("zeta_v", "ζ_v", "vehicle damping ratio", "", 0.0, 1.0, high_open=True, studied=(0.01, 0.20),
+              definition="c_v/(2m_vω_v)", option="--zeta-v", slider=(0.0, 0.5, 0.005)),
+    Parameter("zeta_b", "ζ_b", "bridge damping ratio", "", 0.0, 1.0, high_open=True, studied=(0.01, 0.05),
+              definition="all modes", option="--zeta-b", slider=(0.0, 0.1, 0.001)),
+    Parameter("bump", "h_s", "step height at entry", "", 0.0, 100.0, studied=(0.0, 10.0),
+              definition="H_s/y_st", option="--bump", slider=(0.0, 20.0, 0.1)),
+    # The reference bridge, in SI units.
+    Parameter("span", "L", "span", "m", 1.0, 2000.0, option="--span"),
+    Parameter("mass_per_length", "m", "mass per length", "kg/m", 10.0, 1.0e6, option="--mass-per-length"),
+    Parameter("omega_1", "ω₁", "first natural frequency", "rad/s", 0.01, 1000.0, option="--bridge-frequency"),
+    Parameter("gravity", "g", "gravity", "m/s²", 0.0, 100.0, low_open=True),
+    # Physical inputs of Case.from_physical.
+    Parameter("bridge_frequency", "f₁", "first natural frequency", "Hz", 0.01, 150.0, option="--bridge-frequency"),
+    Parameter("vehicle_mass", "m_v", "vehicle mass", "kg", 1.0, 1.0e7),
+    Parameter("vehicle_frequency", "f_v", "body-bounce frequency", "Hz", 0.001, 500.0),
+    Parameter("speed", "V", "speed", "m/s", 0.01, 150.0),
+    Parameter("step_height", "H_s", "step height at entry", "m", 0.0, 1.0),
+    # How the crossing is modelled and solved.
+    Parameter("modes", "", "bridge modes", "", 1, 20, option="--modes", integer=True),
+    Parameter("seed", "", "roughness seed", "", 0, 2**32 - 1, option="--seed", integer=True),
+    Parameter("tyre_patch", "", "tyre-patch filter length", "m", 0.0, 1.0, option="--tyre-patch"),
+    Parameter("approach", "", "rough approach before the entry", "m", 0.0, 1000.0, option="--approach"),
+    Parameter("realisations", "", "roughness realisations", "", 1, 10_000, option="--realisations", integer=True),
+)  # fmt: skip
+
+NONDIMENSIONAL = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
+STUDIED_RANGES = {name: PARAMETERS[name].studied for name in NONDIMENSIONAL}
