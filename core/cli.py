@@ -431,15 +431,13 @@ def _report(args) -> int:
         return EXIT_NOT_CONVERGED
     solver = {name: getattr(args, name) for name in ("method", "tol", "update", "max_iterations", "realisations")}
     command = report_command(result.case, solver, args.title, args.notes, str(args.out))
-    studies = {}
+    studies = []
     if args.realisations > 1:
-        from dashboard.plots import distribution
-
         from .montecarlo import monte_carlo
 
         study = monte_carlo(result.case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
                             progress=_progress_bar(sys.stderr))  # fmt: skip
-        studies[f"Monte Carlo over {len(study)} roughness realisations"] = distribution(study)
+        studies.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
     html = render_report(result, title=args.title, notes=args.notes, command=command, studies=studies)
     write_report(args.out, html)
     emit(f"wrote {args.out} ({len(html.encode()) / 1e6:.1f} MB)")

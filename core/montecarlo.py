@@ -9,6 +9,7 @@ the distribution of σ_ε and max|ε| over the realisations.
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,8 +69,13 @@ def monte_carlo(
     max_iterations: int = DEFAULT_MAX_ITERATIONS,
     progress: Callable[[int, int], None] | None = None,
     cancelled: Callable[[], bool] | None = None,
+    executor: Executor | None = None,
+    pending: int | None = None,
 ) -> MonteCarlo:
-    """Solve ``realisations`` seeded roughness realisations of ``case`` (its roughness must not be "none")."""
+    """Solve ``realisations`` seeded roughness realisations of ``case`` (its roughness must not be "none").
+
+    ``progress``, ``cancelled``, ``executor`` and ``pending`` are as for :func:`core.sweep.sweep`.
+    """
     if not isinstance(case, Case):
         raise ValueError(f"case = {case!r} is not a Case")
     realisations = check_integer("realisations", realisations, 1, MAX_REALISATIONS)
@@ -79,6 +85,6 @@ def monte_carlo(
         raise ValueError(f"seed + realisations − 1 = {case.seed + realisations - 1} exceeds 2³² − 1")
     seeds = np.arange(case.seed, case.seed + realisations)
     table = sweep({"seed": seeds}, case, tol=tol, max_iterations=max_iterations, progress=progress,
-                  cancelled=cancelled)  # fmt: skip
+                  cancelled=cancelled, executor=executor, pending=pending)  # fmt: skip
     return MonteCarlo(case, table["seed"], table["std_error"], table["max_error"], table["converged"],
                       table["iterations"], table.complete, realisations)  # fmt: skip

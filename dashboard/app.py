@@ -8,13 +8,14 @@ import panel as pn
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # so that a plain checkout serves too
 
 from dashboard.explorer import Explorer  # noqa: E402
+from dashboard.jobs import server_cache, server_pool  # noqa: E402
 
 pn.extension("echarts", sizing_mode="stretch_width", notifications=False)
 
 
 def create_app():
-    """One Explorer per browser session, restored from the page URL."""
-    return Explorer(location=pn.state.location).template()
+    """One Explorer per browser session, restored from the page URL; the server's workers solve for it."""
+    return Explorer(location=pn.state.location, pool=server_pool(), cache=server_cache()).template()
 
 
 create_app().servable()

@@ -1,30 +1,37 @@
-"""The dashboard: one Viewer holding the inputs, views that draw core's results."""
+"""The dashboard: one Viewer holding the inputs, views that draw core's results.
+
+Solving never happens on the server's event loop: the Explorer asks its session's
+:class:`~dashboard.jobs.LatestSolve` for the case on screen, and the result is delivered back on
+the session's own thread when a worker process has it. Every message shown is escaped
+(:mod:`dashboard.text`).
+"""
 
 from __future__ import annotations
 
 import asyncio
-import functools
 import io
 import math
-from contextlib import ExitStack, contextmanager
+from contextlib import contextmanager
+from urllib.parse import urlencode
 
-import holoviews as hv
 import panel as pn
 import param
+from panel.io.state import set_curdoc
 
 from core import Case, __version__
 from core.cli import report_command
-from core.guideline import STUDIED_RANGES
 from core.modes_file import read_modes
+from core.parameters import PARAMETERS
 from core.roughness import ROUGHNESS, read_profile_table
 from core.vehicles import DESCRIPTIONS
 from core.vehicles import modes as vehicle_modes
 
-from . import plots
+from . import links, live, tasks
+from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache
 from .presets import BRIDGES, CASES, NOTES
 from .schematic import vehicle_svg, vehicle_table
-from .solver import modes_table, profile_table, solve
 from .study import FamilyStudy, MapStudy, RoughnessStudy
+from .text import NOTICE_CSS, notice, shorten
 from .theme import Fast
 from .verdict import verdict
 from .widgets import PromptSlider
@@ -42,6 +49,7 @@ BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", 
 MAX_UPLOAD_BYTES = 2_000_000
 CHOOSE = "—"
 TOLERANCES = {"0.02 (the paper's)": 0.02, "1e-3": 1e-3, "1e-4 (default)": 1e-4, "1e-6": 1e-6}
+LAST_GOOD = "The plots show the last good case."
 
 ABOUT = f"""
 **What am I looking at?** A heavy vehicle (the paper's sprung mass on a spring and damper, or a
@@ -56,50 +64,40 @@ highway bridges*, Computers & Structures 62(2), 253–264 (1997). VBI Explorer {
 
 
 def _studied(name: str) -> str:
-    low, high = STUDIED_RANGES[name]
+    low, high = PARAMETERS[name].studied
     return f"paper studied {low:g}–{high:g}"
 
 
-def _batched(method):
-    """Run an input handler as one batch of page updates."""
-
-    @functools.wraps(method)
-    def run(self, *args, **kwargs):
-        with _one_batch():
-            return method(self, *args, **kwargs)
-
-    return run
+def _slider(name: str, default: float, label: str) -> param.Number:
+    low, high, step = PARAMETERS[name].slider
+    return param.Number(default, bounds=(low, high), step=step, label=label, doc=_studied(name))
 
 
-@contextmanager
-def _one_batch():
-    """Send every plot's changes together, and let Bokeh re-index the document's models once.
+def _span_shares(text: str) -> tuple[float, ...]:
+    """Span lengths from "18,24,18" (ValueError if they are not numbers; core checks their values)."""
+    try:
+        return tuple(float(part) for part in str(text).split(","))
+    except ValueError:
+        raise ValueError(f"span lengths = {shorten(text)!r} is not a comma list of numbers, e.g. 18,24,18") from None
 
-    Each HoloViews plot update freezes the document's model graph and re-indexes it on
-    release; an outer freeze defers that to the end, which is most of an update's cost.
-    """
-    document = pn.state.curdoc
-    with ExitStack() as stack:
-        if document is not None:
-            stack.enter_context(document.models.freeze())
-        stack.enter_context(pn.io.hold())
-        yield
+
+def _linkable_spans(text: str) -> None:
+    spans = _span_shares(text)
+    if not 1 <= len(spans) <= 10 or not all(math.isfinite(s) and s > 0 for s in spans):
+        raise ValueError("not 1 to 10 positive numbers")
 
 
 class Explorer(pn.viewable.Viewer):
     """Inputs of one browser session, the last good result, and the views of it."""
 
-    alpha = param.Number(
-        0.1, bounds=(0.01, 0.5), step=0.005, label="Speed parameter α = πV/(ω₁L)", doc=_studied("alpha")
-    )
-    gamma = param.Number(1.0, bounds=(0.1, 4.0), step=0.01, label="Frequency ratio γ = ω_v/ω₁", doc=_studied("gamma"))
-    kappa = param.Number(0.32, bounds=(0.01, 2.0), step=0.01, label="Mass ratio κ = m_v/M₁ (= 2m_v/mL)",
-                         doc=_studied("kappa"))  # fmt: skip
-    zeta_v = param.Number(0.05, bounds=(0.0, 0.5), step=0.005, label="Vehicle damping ζ_v", doc=_studied("zeta_v"))
-    zeta_b = param.Number(0.02, bounds=(0.0, 0.1), step=0.001, label="Bridge damping ζ_b", doc=_studied("zeta_b"))
-    bump = param.Number(0.0, bounds=(0.0, 20.0), step=0.1, label="Step at entry h_s = H_s/y_st", doc=_studied("bump"))
+    alpha = _slider("alpha", 0.1, "Speed parameter α = πV/(ω₁L)")
+    gamma = _slider("gamma", 1.0, "Frequency ratio γ = ω_v/ω₁")
+    kappa = _slider("kappa", 0.32, "Mass ratio κ = m_v/M₁ (= 2m_v/mL)")
+    zeta_v = _slider("zeta_v", 0.05, "Vehicle damping ζ_v")
+    zeta_b = _slider("zeta_b", 0.02, "Bridge damping ζ_b")
+    bump = _slider("bump", 0.0, "Step at entry h_s = H_s/y_st")
 
-    modes = param.Integer(3, bounds=(1, 10), label="Bridge modes")
+    modes = param.Integer(3, bounds=(PARAMETERS["modes"].low, PARAMETERS["modes"].high), label="Bridge modes")
     method = param.Selector(default="iterative", objects=["iterative", "monolithic"], label="Coupling method")
     tol = param.Selector(default=1e-4, objects=TOLERANCES, label="Iteration tolerance")
     axle = param.Integer(default=1, bounds=(1, 10), label="Axle whose load is plotted (1 leads)")
@@ -126,7 +124,7 @@ class Explorer(pn.viewable.Viewer):
     span_lengths = param.String(default="18,24,18", label="Span lengths, in proportion (continuous spans)")
     roughness = param.Selector(default="none", objects=[*ROUGHNESS, "measured"],
                                label="Road: ISO 8608 class, or a measured profile")  # fmt: skip
-    seed = param.Integer(default=0, bounds=(0, 2**31 - 1), label="Roughness seed")
+    seed = param.Integer(default=0, bounds=(0, 2**32 - 1), label="Roughness seed")
     tyre_patch = param.Number(default=0.0, bounds=(0.0, 1.0), label="Tyre-patch filter length (m, 0 = off)")
     approach = param.Number(default=0.0, bounds=(0.0, 1000.0), label="Rough approach before the entry (m)")
     realisations = param.Integer(default=20, bounds=(2, 500), label="Realisations (Monte Carlo)")
@@ -136,37 +134,40 @@ class Explorer(pn.viewable.Viewer):
 
     result = param.Parameter(default=None, precedence=-1, doc="The last result that solved and converged.")
     status = param.String(default="", precedence=-1, doc="Why the inputs on screen are not the result shown.")
+    computing = param.Boolean(default=False, precedence=-1, doc="A solve for the inputs on screen is running.")
 
-    def __init__(self, location=None, **params):
+    def __init__(self, location=None, pool=None, cache: ResultCache | None = None, **params):
         super().__init__(**params)
         self._syncing = False
         self._location = location
-        self._pipe = hv.streams.Pipe(data=None)
+        self._document = pn.state.curdoc if pn.state.curdoc is not None and pn.state.curdoc.session_context else None
+        self._pool = pool if pool is not None else InlinePool()
+        self._solver = LatestSolve(self._pool, cache if cache is not None else ResultCache(), self.dispatch,
+                                   self._deliver, self._set_computing)  # fmt: skip
+        self._requested = None  # the key of the newest solve asked for
+        self._fallen_back = False
+        self._link_note = ""
+        self.plots = live.CasePlots()
         self._gauge = pn.indicators.Gauge(
-            label="σ_ε",
-            value=0.0,
-            bounds=(0, 20),
-            format="{value} %",
-            colors=[(0.25, "#2ca02c"), (1, "#d62728")],
-            custom_opts={"animation": False},
-            width=260,
-            height=260,
-        )
+            label="σ_ε", value=0.0, bounds=(0, 20), format="{value} %", colors=[(0.25, "#2ca02c"), (1, "#d62728")],
+            custom_opts={"animation": False}, width=260, height=260,
+        )  # fmt: skip
         self._max_error = pn.indicators.Number(
             label="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
         )
-        self._verdict = pn.pane.Alert("", alert_type="success", sizing_mode="stretch_width", margin=(0, 10))
-        self._status = pn.pane.Alert("", alert_type="warning", visible=False, sizing_mode="stretch_width")
+        self._verdict = pn.pane.HTML("", sizing_mode="stretch_width", margin=(0, 10), stylesheets=[NOTICE_CSS])
+        self._status = pn.pane.HTML("", visible=False, sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
+        self._busy = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
         self._vehicle_drawing = pn.pane.HTML("", sizing_mode="stretch_width")
-        self._vehicle_text = pn.pane.Markdown("", sizing_mode="stretch_width")
+        self._vehicle_text = pn.pane.HTML("", sizing_mode="stretch_width")
         self._download = pn.widgets.FileDownload(
             callback=self._download_report, filename="vbi-report.html", label="Export report", color="primary",
             sizing_mode="stretch_width",
         )  # fmt: skip
-        self._modes_csv, self._modes_name = "", ""  # an uploaded modes table, as CSV text (a primitive cache key)
+        self._modes_table = None  # an uploaded modes file, as core's hashable ModeTable
         self._upload = pn.widgets.FileInput(accept=".csv,.json", multiple=False, sizing_mode="stretch_width")
         self._upload.param.watch(self._uploaded, "value")
-        self._profile_csv, self._profile_name = "", ""  # an uploaded road profile, as CSV text
+        self._profile_table = None  # an uploaded road profile
         self._profile_upload = pn.widgets.FileInput(accept=".csv", multiple=False, sizing_mode="stretch_width")
         self._profile_upload.param.watch(self._profile_uploaded, "value")
         self._own_vehicle = pn.widgets.Button(label="Use this vehicle's own mass, frequency and damping",
@@ -174,21 +175,42 @@ class Explorer(pn.viewable.Viewer):
         self._own_vehicle.on_click(lambda event: self.use_own_vehicle())
         self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         self._roughness_study = RoughnessStudy(self)
-        ignored = self.apply_query(location.query_params) if location is not None else []
+        self._link_note = self.apply_query(links.query_of(location.search)) if location is not None else ""
+        self.status = self._link_note
         self._sync_physical()
         self._solve()
-        if self.result is None:  # defaults always solve; a bad link must not leave an empty page
-            reason = self.status.removeprefix("Not computed: ").removesuffix(" The plots show the last good case.")
-            ignored.append(f"the case as a whole, which could not be solved ({reason.rstrip('.')})")
-            with self._synchronising():
-                self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE + MODEL})
-            self._sync_physical()
-            self._solve()
-        if ignored:
-            self.status = "Ignored from the link: " + ", ".join(ignored) + "."
         if location is not None:
             self.param.watch(self._publish_query, list(URL_PARAMETERS))
             self._publish_query()
+        if self._document is not None:
+            pn.state.on_session_destroyed(self._session_destroyed)
+
+    # -- the session's thread -------------------------------------------------------------
+    def dispatch(self, callback) -> None:
+        """Run ``callback`` on this session's thread, holding its document (at once outside a server)."""
+        document = self._document
+        if document is None:
+            callback()
+            return
+
+        def run():
+            with set_curdoc(document), pn.io.hold():
+                callback()
+
+        try:
+            document.add_next_tick_callback(run)
+        except Exception:  # the session has closed meanwhile
+            pass
+
+    def _session_destroyed(self, context) -> None:
+        """Release what this session holds: nothing waits for it any more."""
+        self._solver.closed = True
+        for study in (self._family_study, self._map_study, self._roughness_study):
+            study.cancel()
+
+    @property
+    def pool(self):
+        return self._pool
 
     # -- input synchronisation ------------------------------------------------------------
     @contextmanager
@@ -209,26 +231,19 @@ class Explorer(pn.viewable.Viewer):
 
     def _spans(self) -> tuple[float, ...]:
         """The continuous spans' proportions, or one span."""
-        if self.bridge_kind != "continuous":
-            return (1.0,)
-        try:
-            return tuple(float(part) for part in self.span_lengths.split(","))
-        except ValueError:
-            raise ValueError(
-                f"span lengths = {self.span_lengths!r} is not a comma list of numbers, e.g. 18,24,18"
-            ) from None
+        return _span_shares(self.span_lengths) if self.bridge_kind == "continuous" else (1.0,)
 
     def _model(self) -> dict:
         """The Case fields of the vehicle, bridge and road pickers."""
-        if self.bridge_kind == "file" and not self._modes_csv:
+        if self.bridge_kind == "file" and self._modes_table is None:
             raise ValueError("no modes file has been uploaded yet; upload one under Vehicle, bridge and road")
-        table = modes_table(self._modes_csv, self._modes_name) if self.bridge_kind == "file" else None
         measured = self.roughness == "measured"
-        if measured and not self._profile_csv:
+        if measured and self._profile_table is None:
             raise ValueError("no road profile has been uploaded yet; upload one under Vehicle, bridge and road")
-        road = profile_table(self._profile_csv, self._profile_name) if measured else None
-        return {"vehicle": self.vehicle_model, "spans": self._spans(), "seed": self.seed, "modes_table": table,
-                "roughness": "none" if measured else self.roughness, "measured_profile": road,
+        return {"vehicle": self.vehicle_model, "spans": self._spans(), "seed": self.seed,
+                "modes_table": self._modes_table if self.bridge_kind == "file" else None,
+                "roughness": "none" if measured else self.roughness,
+                "measured_profile": self._profile_table if measured else None,
                 "approach": self.approach, "tyre_patch": self.tyre_patch}  # fmt: skip
 
     def use_own_vehicle(self) -> None:
@@ -250,14 +265,14 @@ class Explorer(pn.viewable.Viewer):
         try:
             if len(data) > MAX_UPLOAD_BYTES:
                 raise ValueError(f"the file is {len(data)} bytes; at most {MAX_UPLOAD_BYTES} are accepted")
-            return reader(data, name=widget.filename or f"uploaded {what}")
+            return reader(data, name=shorten(widget.filename or f"uploaded {what}", 80))
         except ValueError as error:
             self.status = f"The {what} was not used: {error}"
             return None
 
     def _use_upload(self, name: str, value: str):
         """Switch ``name`` to the uploaded file, or solve again if it already uses it."""
-        with _one_batch():
+        with pn.io.hold():
             if getattr(self, name) == value:
                 self._nondimensional_changed()
             else:
@@ -267,18 +282,15 @@ class Explorer(pn.viewable.Viewer):
         """Check an uploaded modes file; on success use it."""
         table = self._read_upload(self._upload, event.new, read_modes, "modes file") if event.new else None
         if table is not None:
-            self._modes_csv, self._modes_name = table.to_csv(), table.name
+            self._modes_table = table
             self._use_upload("bridge_kind", "file")
 
     def _profile_uploaded(self, event):
         """Check an uploaded road profile; on success use it."""
-        table = (
-            self._read_upload(self._profile_upload, event.new, read_profile_table, "road profile")
-            if event.new
-            else None
-        )
+        upload = self._profile_upload
+        table = self._read_upload(upload, event.new, read_profile_table, "road profile") if event.new else None
         if table is not None:
-            self._profile_csv, self._profile_name = table.to_csv(), table.name
+            self._profile_table = table
             self._use_upload("roughness", "measured")
 
     def _sync_physical(self) -> bool:
@@ -297,20 +309,19 @@ class Explorer(pn.viewable.Viewer):
                     step_height=1000 * physical["step_height_m"],
                 )
         except ValueError as error:
-            self.status = f"Not computed: {error}. The plots show the last good case."
+            self._refuse(str(error))
             return False
         return True
 
     @param.depends(*NONDIMENSIONAL, "modes", *MODEL, watch=True)
-    @_batched
     def _nondimensional_changed(self):
         if self._syncing:
             return
-        if self._sync_physical():
-            self._solve()
+        with pn.io.hold():
+            if self._sync_physical():
+                self._solve()
 
     @param.depends(*BRIDGE, *VEHICLE, watch=True)
-    @_batched
     def _physical_changed(self):
         """A what-if in physical units: keep the truck, recompute the non-dimensional case."""
         if self._syncing:
@@ -329,143 +340,158 @@ class Explorer(pn.viewable.Viewer):
                     raise ValueError(
                         f"these inputs give {name} = {value:.4g}, outside the dashboard's range {low:g}–{high:g}"
                     )
+        except ValueError as error:
+            self._refuse(str(error))
+            return
+        with pn.io.hold():
             with self._synchronising():
                 self.param.update(values)
-        except ValueError as error:
-            self.status = f"Not computed: {error}. The plots show the last good case."
-            return
-        self._solve()
+            self._solve()
 
     @param.depends("method", "tol", watch=True)
-    @_batched
     def _solver_changed(self):
-        self._solve()
+        if not self._syncing:
+            self._solve()
 
     @param.depends("case_preset", watch=True)
-    @_batched
     def _apply_case_preset(self):
         if self.case_preset in CASES:
-            self.param.update(CASES[self.case_preset])
+            with pn.io.hold():
+                self.param.update(CASES[self.case_preset])
 
     @param.depends("bridge_preset", watch=True)
-    @_batched
     def _apply_bridge_preset(self):
         if self.bridge_preset in BRIDGES:
-            self.param.update(BRIDGES[self.bridge_preset])
+            with pn.io.hold():
+                self.param.update(BRIDGES[self.bridge_preset])
 
     # -- solving --------------------------------------------------------------------------
     def _solve(self):
-        """Solve the case on screen; on failure keep the last good result and say why."""
+        """Ask for the case on screen; its result arrives through :meth:`_deliver`."""
         try:
-            self._model()  # the pickers' checks: a file chosen but not uploaded, unreadable span lengths
-            result = solve(
-                self.alpha, self.gamma, self.kappa, self.zeta_v, self.zeta_b, self.bump, self.modes, self.method,
-                self.tol, self.span, 1000 * self.mass_per_length, 2 * math.pi * self.bridge_frequency,
-                self.vehicle_model, self._spans(), self.roughness, self.seed,
-                self._modes_csv if self.bridge_kind == "file" else "", self._modes_name,
-                self._profile_csv if self.roughness == "measured" else "", self._profile_name, self.approach,
-                self.tyre_patch,
-            )  # fmt: skip
+            case = self.case()
         except ValueError as error:
-            self.status = f"Not computed: {error}. The plots show the last good case."
+            self._refuse(str(error))
             return
-        except Exception as error:  # a bug must not break the session either
-            self.status = (
-                f"Not computed, because of an internal error ({type(error).__name__}: {error}). "
-                "The plots show the last good case."
-            )
+        self._requested = (case, self.method, self.tol)
+        self._solver.request(case, self.method, self.tol)
+
+    def _refuse(self, reason: str) -> None:
+        """Say why the inputs on screen were not solved; the first time, fall back to the defaults."""
+        if self.result is None and not self._fallen_back:
+            self._fall_back(reason)
             return
+        self.status = f"Not computed: {reason.rstrip('.')}. {LAST_GOOD}"
+
+    def _fall_back(self, reason: str) -> None:
+        """A link whose case as a whole cannot be solved: solve the defaults instead, and say so."""
+        self._fallen_back = True
+        with self._synchronising():
+            self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE + MODEL + SOLVER})
+        keys = self._link_note.removeprefix("Ignored from the link: ").removesuffix(".")
+        whole = f"the case as a whole, which could not be solved ({shorten(reason.rstrip('.'), 160)})"
+        self._link_note = "Ignored from the link: " + ", ".join(filter(None, [keys, whole])) + "."
+        self.status = self._link_note
+        self._sync_physical()
+        self._solve()
+
+    def _deliver(self, key, outcome: tasks.Outcome) -> None:
+        """A finished solve: show it if it converged, otherwise say why on the page."""
+        latest = key == self._requested
+        if not outcome.ok:
+            if latest:
+                failed = outcome.status == "failed"
+                reason = f"an internal error ({outcome.message})" if failed else outcome.message
+                self._refuse(reason)
+            return
+        result = outcome.payload
         if not result.converged:
-            self.status = (
-                f"The coupling iteration {result.message}. The plots show the last good case; "
-                "try the monolithic method under Advanced."
-            )
+            if latest:
+                self.status = f"The coupling iteration {result.message}. {LAST_GOOD} Try the monolithic method " \
+                              "under Advanced."  # fmt: skip
             return
-        self.status = ""
+        if latest:
+            self.status = self._link_note if self.result is None else ""
         self.result = result
+
+    def _set_computing(self, flag: bool) -> None:
+        self.computing = flag
+
+    @param.depends("computing", watch=True)
+    def _show_computing(self):
+        self._busy.object = notice("Computing…", "info") if self.computing else ""
 
     # -- the URL --------------------------------------------------------------------------
     def query(self) -> dict[str, str]:
         """The inputs a shared link carries."""
-        return {name: repr(getattr(self, name)) if isinstance(getattr(self, name), float) else str(getattr(self, name))
-                for name in URL_PARAMETERS}  # fmt: skip
+        return {name: links.encode(getattr(self, name)) for name in URL_PARAMETERS}
 
-    def apply_query(self, query: dict) -> list[str]:
-        """Restore inputs from a link: the bridge first, then the case. Returns what was not applied."""
-        problems = []
+    def apply_query(self, query: dict) -> str:
+        """Restore inputs from a link, key by key. Returns the message naming what was not applied ("" if all was)."""
+        checks = {"span_lengths": _linkable_spans, "bridge_kind": _linkable_bridge, "roughness": _linkable_road}
+        values, problems = links.read(self, query, URL_PARAMETERS, checks)
         with self._synchronising():
-            for name in URL_PARAMETERS:
-                if name not in query:
-                    continue
-                text = query[name]
+            for name, value in values.items():
                 try:
-                    value = self._parse(name, text)
                     setattr(self, name, value)
-                except (TypeError, ValueError):
-                    problems.append(f"{name} = {text}")
-        return problems
-
-    def _parse(self, name: str, text):
-        parameter = self.param[name]
-        if isinstance(parameter, param.Selector):
-            choices = list(parameter.objects.values()) if isinstance(parameter.objects, dict) else parameter.objects
-            for choice in choices:
-                if str(choice) == str(text) or (isinstance(choice, float) and _same_float(choice, text)):
-                    return choice
-            raise ValueError(name)
-        if isinstance(parameter, param.Integer):
-            return int(text)
-        if isinstance(parameter, param.String):
-            return str(text)
-        value = float(text)
-        if not math.isfinite(value):
-            raise ValueError(name)
-        return value
+                except Exception as error:  # a value the parameter refuses keeps the default
+                    problems.append((name, str(query[name]), shorten(error, 60)))
+        return f"Ignored from the link: {links.describe(problems)}." if problems else ""
 
     def _publish_query(self, *events):
-        self._location.update_query(**self.query())
+        # Written whole: Panel's update_query re-reads the old search with int(), which fails on a huge value.
+        self._location.search = "?" + urlencode(self.query())
 
     # -- the report -----------------------------------------------------------------------
-    def report_html(self) -> str:
-        """The self-contained HTML report of the case on screen (the last good result)."""
-        from .report import render_report  # builds states for the γ slider: only on demand
-
+    def report_options(self) -> dict:
+        """The keyword arguments of :func:`dashboard.report.render_report` for the case on screen."""
         solver = {"method": self.result.method}
         if self.result.tol is not None:
             solver["tol"] = self.result.tol
-        studies = self._study_figures()
-        study = self._roughness_study.outcome
-        if any(heading.startswith("Monte Carlo") for heading in studies):
-            solver["realisations"] = len(study)
+        studies = self._study_specs()
+        if any(kind == "distribution" for _, kind, _, _ in studies):
+            solver["realisations"] = len(self._roughness_study.outcome)
         command = report_command(self.result.case, solver, self.report_title, self.report_notes, "vbi-report.html")
-        return render_report(self.result, title=self.report_title, notes=self.report_notes, command=command,
-                             studies=studies)  # fmt: skip
+        return {"title": self.report_title, "notes": self.report_notes, "command": command, "studies": studies}
 
-    def _study_figures(self) -> dict:
-        """The parametric study and interaction map last run in this session, for the report."""
-        figures = {}
+    def report_html(self) -> str:
+        """The self-contained HTML report of the case on screen (the last good result), made here."""
+        outcome = tasks.report(self.result, self.report_options())
+        if not outcome.ok:
+            raise ValueError(outcome.message)
+        return outcome.payload
+
+    def _study_specs(self) -> list:
+        """The studies last run in this session, for the report: (heading, kind, outcome, options)."""
+        specs = []
         family, interaction = self._studies()
         if family.outcome is not None and len(family.outcome):
-            figures["Parametric study (run in the dashboard)"] = plots.family(
-                family.outcome, family.x, family.family, family.measure
-            )
+            specs.append(("Parametric study (run in the dashboard)", "family", family.outcome,
+                          {"x": family.x, "family_name": family.family, "measure": family.measure}))  # fmt: skip
         if interaction.outcome is not None:
-            figures["Interaction map (run in the dashboard)"] = plots.interaction_map(interaction.outcome)
+            specs.append(("Interaction map (run in the dashboard)", "map", interaction.outcome, {}))
         study = self._roughness_study.outcome
         if study is not None and len(study) and study.case == self.result.case.replace(seed=study.case.seed):
-            figures[f"Monte Carlo over {len(study)} roughness realisations"] = plots.distribution(study)
-        return figures
+            specs.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
+        return specs
 
     async def _download_report(self) -> io.BytesIO | None:
-        """The export button's callback: render in a worker thread, so the page stays live."""
+        """The export button's callback: the report is written in a worker process, so the page stays live."""
         self._download.loading = True
         try:
-            return await asyncio.to_thread(self.report_file)
+            future = self._pool.submit(HEAVY, tasks.report, self.result, self.report_options())
+            outcome = await asyncio.wrap_future(future)
+        except Exception as error:  # a report must never break the session
+            outcome = tasks.Outcome("failed", message=f"{type(error).__name__}: {error}")
         finally:
             self._download.loading = False
+        if not outcome.ok:
+            self.status = f"The report could not be written: {outcome.message}"
+            return None
+        return io.BytesIO(outcome.payload.encode("utf-8"))
 
     def report_file(self) -> io.BytesIO | None:
-        """The report as a download; on failure, a message in the page instead of a file."""
+        """The report as a download, made in this process; on failure, a message in the page instead of a file."""
         try:
             return io.BytesIO(self.report_html().encode("utf-8"))
         except Exception as error:  # a report must never break the session
@@ -475,8 +501,10 @@ class Explorer(pn.viewable.Viewer):
     # -- views ----------------------------------------------------------------------------
     @param.depends("result", "x_axis", "axle", watch=True)
     def _redraw(self):
-        with _one_batch():
-            self._pipe.send(plots.frame(self.result, self.x_axis, self.axle))
+        if self.result is None:
+            return
+        with pn.io.hold():
+            self.plots.update(live.frame(self.result, self.x_axis, self.axle))
             self._show_indicators()
 
     def _show_indicators(self):
@@ -491,8 +519,9 @@ class Explorer(pn.viewable.Viewer):
             self._gauge.param.update(scale)
         self._max_error.value = round(100 * self.result.max_error, 2)
         kind, text = verdict(self.result)
-        if (text, kind) != (self._verdict.object, self._verdict.alert_type):
-            self._verdict.param.update(object=text, alert_type=kind)
+        html = notice(text, kind)
+        if html != self._verdict.object:
+            self._verdict.object = html
         self._show_vehicle()
 
     @property
@@ -504,24 +533,21 @@ class Explorer(pn.viewable.Viewer):
         return self._max_error
 
     @property
-    def verdict_pane(self) -> pn.pane.Alert:
+    def verdict_pane(self) -> pn.pane.HTML:
         return self._verdict
 
     @property
-    def status_pane(self) -> pn.pane.Alert:
+    def status_pane(self) -> pn.pane.HTML:
         return self._status
 
     @param.depends("status", watch=True)
     def _show_status(self):
-        self._status.param.update(object=self.status, visible=bool(self.status))
+        self._status.param.update(object=notice(self.status, "warning") if self.status else "",
+                                  visible=bool(self.status))  # fmt: skip
 
     @param.depends("bridge_preset")
     def bridge_note(self):
         return pn.pane.Markdown(NOTES.get(self.bridge_preset, ""), styles={"font-size": "0.85em"})
-
-    def plot(self, builder) -> hv.DynamicMap:
-        """A DynamicMap of ``builder`` over this session's results: the figure stays, the data change."""
-        return hv.DynamicMap(builder, streams=[self._pipe])
 
     def _inputs(self):
         sliders = {name: {"type": PromptSlider, "throttled": True} for name in NONDIMENSIONAL}
@@ -572,13 +598,16 @@ class Explorer(pn.viewable.Viewer):
     def _outputs(self):
         indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,
                             sizing_mode="stretch_width")  # fmt: skip
+        figures = {name: pn.pane.Bokeh(figure, sizing_mode="stretch_width")
+                   for name, figure in self.plots.figures.items()}  # fmt: skip
         return pn.Column(
             pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"),
             self._status,
+            self._busy,
             indicators,
-            self.plot(plots.deflection),
-            pn.Row(self.plot(plots.error), self.plot(plots.loads), sizing_mode="stretch_width"),
-            self.plot(plots.convergence),
+            figures["deflection"],
+            pn.Row(figures["error"], figures["loads"], sizing_mode="stretch_width"),
+            figures["convergence"],
             pn.Card(self._vehicle_drawing, self._vehicle_text, title="The vehicle", collapsed=False,
                     sizing_mode="stretch_width"),
             sizing_mode="stretch_width",
@@ -588,7 +617,7 @@ class Explorer(pn.viewable.Viewer):
         """Redraw the vehicle card, only when the vehicle differs: most slider moves leave it alone."""
         vehicle = self.result.crossing.vehicle
         drawing = vehicle_svg(vehicle)
-        text = f"**{vehicle.name}**, scaled to the case. " + vehicle_table(vehicle, vehicle_modes(vehicle))
+        text = vehicle_table(vehicle, vehicle_modes(vehicle))
         if drawing != self._vehicle_drawing.object:
             self._vehicle_drawing.object = drawing
         if text != self._vehicle_text.object:
@@ -623,8 +652,11 @@ class Explorer(pn.viewable.Viewer):
         return pn.Row(pn.Column(self._inputs(), width=380), self._main(), sizing_mode="stretch_width")
 
 
-def _same_float(choice: float, text) -> bool:
-    try:
-        return math.isclose(choice, float(text), rel_tol=1e-12)
-    except ValueError:
-        return False
+def _linkable_bridge(kind: str) -> None:
+    if kind == "file":
+        raise ValueError("a modes file cannot come from a link; upload it")
+
+
+def _linkable_road(road: str) -> None:
+    if road == "measured":
+        raise ValueError("a measured profile cannot come from a link; upload it")

@@ -1,4 +1,7 @@
-"""Pure functions from results to HoloViews elements. Nothing here solves anything."""
+"""The studies' plots: pure functions from study outcomes to HoloViews elements. Nothing here solves anything.
+
+The single case's live plots are plain Bokeh figures (:mod:`dashboard.live`).
+"""
 
 from __future__ import annotations
 
@@ -7,112 +10,9 @@ import numpy as np
 
 from core import THRESHOLD
 
-COLORS = {"constant": "#7f7f7f", "initial": "#1f77b4", "coupled": "#d62728"}
+from .live import COLORS
+
 hv.extension("bokeh", logo=False)  # the options below are Bokeh options
-
-X_AXES = {"time": ("t", "time t (s)"), "position": ("x_over_l", "leading wheel position x/L")}
-
-
-def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
-    """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one)."""
-    static = result.crossing.vehicle.static_loads[:, None]
-    axles = len(static)
-    index = min(max(axle, 1), axles) - 1
-    return {
-        "x_axis": x_axis,
-        "t": result.t,
-        "x_over_l": result.x / result.crossing.bridge.span,
-        "y_constant_force": result.y_constant_force,
-        "y_initial": result.y_initial,
-        "y_coupled": result.y_coupled,
-        "error_percent": 100 * result.error,
-        "load_initial": (result.load_initial / static)[index],
-        "load_coupled": (result.load_coupled / static)[index],
-        "load_title": "Wheel load" if axles == 1 else f"Load on axle {index + 1} of {axles} (1 leads)",
-        "residuals": np.asarray(result.residuals, dtype=float),
-        "tol": result.tol,
-        "method": result.method,
-    }
-
-
-def _x(data: dict) -> tuple[np.ndarray, hv.Dimension]:
-    key, label = X_AXES[data["x_axis"]]
-    return data[key], hv.Dimension("x", label=label)
-
-
-def deflection(data: dict) -> hv.Overlay:
-    """Midspan deflection y/y_st, drawn downward as in the paper's Figs 4, 5 and 11."""
-    x, x_dim = _x(data)
-    y_dim = hv.Dimension("y", label="midspan deflection y / y_st (down)")
-    curves = [
-        hv.Curve((x, data["y_constant_force"]), x_dim, y_dim, label="constant moving force").opts(
-            color=COLORS["constant"], line_dash="dashed"
-        ),
-        hv.Curve((x, data["y_initial"]), x_dim, y_dim, label="initial wheel loads (uncoupled)").opts(
-            color=COLORS["initial"]
-        ),
-        hv.Curve((x, data["y_coupled"]), x_dim, y_dim, label="coupled vehicle").opts(color=COLORS["coupled"]),
-    ]
-    return hv.Overlay(curves).opts(
-        hv.opts.Curve(line_width=2, tools=["hover"]),
-        hv.opts.Overlay(invert_yaxis=True, legend_position="bottom_left", responsive=True, height=320,
-                        title="Midspan deflection", framewise=True),
-    )  # fmt: skip
-
-
-def error(data: dict) -> hv.Overlay:
-    """ε(t) in percent, with the ±5 % band."""
-    x, x_dim = _x(data)
-    limit = 100 * THRESHOLD
-    band = hv.HSpan(-limit, limit).opts(color="#2ca02c", alpha=0.15, line_color="#2ca02c", line_dash="dotted")
-    curve = hv.Curve((x, data["error_percent"]), x_dim, hv.Dimension("eps", label="error ε (% of y_st)")).opts(
-        color=COLORS["coupled"], line_width=2, tools=["hover"]
-    )
-    return (band * curve).opts(
-        hv.opts.Overlay(responsive=True, height=240, title="Error ε(t) = (y − y_in) / y_st", framewise=True,
-                        xlabel=x_dim.label, ylabel="ε (% of y_st)")
-    )  # fmt: skip
-
-
-def loads(data: dict) -> hv.Overlay:
-    """The leading wheel's load over its static value, initial and coupled; below zero the tyre would lift off."""
-    x, x_dim = _x(data)
-    y_dim = hv.Dimension("p", label="wheel load P / static load")
-    return (
-        hv.HLine(0).opts(color="black", line_width=1)
-        * hv.Curve((x, data["load_initial"]), x_dim, y_dim, label="initial (rigid road)").opts(color=COLORS["initial"])
-        * hv.Curve((x, data["load_coupled"]), x_dim, y_dim, label="coupled").opts(color=COLORS["coupled"])
-    ).opts(
-        hv.opts.Curve(line_width=2, tools=["hover"]),
-        hv.opts.Overlay(
-            responsive=True,
-            height=240,
-            title=data.get("load_title", "Wheel load"),
-            legend_position="top_right",
-            framewise=True,
-            xlabel=x_dim.label,
-            ylabel=y_dim.label,
-        ),
-    )
-
-
-def convergence(data: dict) -> hv.Overlay:
-    """Residual history of the iteration against its tolerance."""
-    residuals = data["residuals"]
-    iterations = np.arange(1, len(residuals) + 1)
-    dims = (hv.Dimension("iteration"), hv.Dimension("residual", label="relative residual"))
-    if data["method"] != "iterative" or len(residuals) == 0:
-        title = "Convergence: direct monolithic solve, no iterations"
-        points = hv.Curve(([], []), *dims)
-        return (points * hv.HLine(1e-4).opts(alpha=0)).opts(
-            hv.opts.Overlay(responsive=True, height=220, title=title, logy=True, framewise=True)
-        )
-    title = f"Convergence: {len(residuals)} iterations"
-    return (
-        hv.Curve((iterations, residuals), *dims).opts(color="#9467bd", line_width=2, tools=["hover"])
-        * hv.HLine(data["tol"]).opts(color="black", line_dash="dashed")
-    ).opts(hv.opts.Overlay(responsive=True, height=220, title=title, logy=True, framewise=True))
-
 
 PARAMETER_LABELS = {
     "alpha": "speed parameter α",
@@ -176,3 +76,14 @@ def distribution(study) -> hv.Overlay:
         )
         * hv.VLine(100 * THRESHOLD).opts(color="#d62728", line_dash="dashed", line_width=2)
     ).opts(hv.opts.Overlay(responsive=True, height=260, title=f"σ_ε over {len(sigma)} realisations"))
+
+
+def study_element(kind: str, outcome, options: dict):
+    """The element of a study for a report: "family", "map" or "distribution"."""
+    if kind == "family":
+        return family(outcome, options["x"], options["family_name"], options.get("measure", "std_error"))
+    if kind == "map":
+        return interaction_map(outcome)
+    if kind == "distribution":
+        return distribution(outcome)
+    raise ValueError(f"unknown study kind {kind!r}")

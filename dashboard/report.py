@@ -24,7 +24,8 @@ from bokeh.resources import Resources
 from core import __version__, simulate
 from core.files import write_atomically
 
-from . import plots
+from . import live, plots
+from .text import bold_to_html
 from .verdict import verdict
 
 RESOURCES = Resources(mode="inline")  # BokehJS inlined; the bundler drops the parts nothing here uses
@@ -104,10 +105,8 @@ def _gamma_explorer(result) -> column:
         tools="pan,wheel_zoom,box_zoom,reset,hover",
     )
     plot.y_range.flipped = True
-    plot.line(
-        "x", "y_initial", source=source, color=plots.COLORS["initial"], line_width=2, legend_label="initial loads"
-    )
-    plot.line("x", "y_coupled", source=source, color=plots.COLORS["coupled"], line_width=2, legend_label="coupled")
+    plot.line("x", "y_initial", source=source, color=live.COLORS["initial"], line_width=2, legend_label="initial loads")
+    plot.line("x", "y_coupled", source=source, color=live.COLORS["coupled"], line_width=2, legend_label="coupled")
     plot.legend.location = "bottom_left"
     slider = Slider(
         start=float(GAMMA_STATES[0]),
@@ -140,26 +139,21 @@ def _format(value) -> str:
 
 
 def render_report(
-    result, *, title: str, notes: str = "", command: str = "", now: datetime | None = None, studies: dict | None = None
+    result, *, title: str, notes: str = "", command: str = "", now: datetime | None = None, studies: list | None = None
 ) -> str:
     """The whole report for a converged ``result`` of a non-dimensional case, as an HTML string.
 
-    ``studies`` maps a heading to a HoloViews element (a parametric study or an
-    interaction map run in the dashboard); each is added as its own section.
+    ``studies`` lists (heading, kind, outcome, options) of studies run in the dashboard
+    (:func:`dashboard.plots.study_element`); each is added as its own section.
     """
     if result.case is None:
         raise ValueError("a report needs a result of a Case (core.simulate)")
     case, guide = result.case, result.guideline
-    frame = plots.frame(result, "time")
-    figures = {
-        "deflection": _figure(plots.deflection(frame)),
-        "error": _figure(plots.error(frame)),
-        "loads": _figure(plots.loads(frame)),
-        "convergence": _figure(plots.convergence(frame)),
-    }
+    figures = live.figures_for(result)
     explorer = _gamma_explorer(result)
-    studies = studies or {}
-    study_figures = {f"study{index}": _figure(element) for index, element in enumerate(studies.values())}
+    studies = studies or []
+    study_figures = {f"study{index}": _figure(plots.study_element(kind, outcome, options))
+                     for index, (_, kind, outcome, options) in enumerate(studies)}  # fmt: skip
     models = {**figures, "gamma": explorer, **study_figures}
     resources = inline_resources(list(models.values()))
     script, divs = components(models)
@@ -197,12 +191,12 @@ def render_report(
         "time samples": len(result.t),
         "time step (s)": float(result.t[1] - result.t[0]),
     }
-    verdict_html = "".join(f"<p>{_inline_markdown(part)}</p>" for part in verdict_markdown.split("\n\n") if part)
+    verdict_html = bold_to_html(verdict_markdown)
     sigma, biggest = 100 * result.std_error, 100 * result.max_error
     notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
     written = now.strftime("%Y-%m-%d %H:%M UTC")
     study_sections = "".join(
-        f"<h2>{html.escape(heading)}</h2>\n{divs[f'study{index}']}\n" for index, heading in enumerate(studies)
+        f"<h2>{html.escape(heading)}</h2>\n{divs[f'study{index}']}\n" for index, (heading, *_) in enumerate(studies)
     )
     ranges = "all parameters inside" if guide.in_studied_range else html.escape("; ".join(guide.outside))
     return _check_self_contained(f"""<!DOCTYPE html>
@@ -274,13 +268,6 @@ def _check_self_contained(page: str) -> str:
     if found:
         raise RuntimeError(f"the report would load an external file: {markup[found.start() : found.start() + 120]!r}")
     return page
-
-
-def _inline_markdown(text: str) -> str:
-    """The verdict's Markdown (only **bold**) as escaped HTML."""
-    escaped = html.escape(text)
-    parts = escaped.split("**")
-    return "".join(f"<b>{part}</b>" if index % 2 else part for index, part in enumerate(parts))
 
 
 def write_report(path, html_text: str) -> None:

@@ -34,12 +34,14 @@ def vehicle_svg(vehicle, width: int = 340, height: int = 90) -> str:
 
 
 def vehicle_table(vehicle, modes) -> str:
-    """Markdown: total weight, axle positions and loads, and the modes on rigid ground."""
-    rows = ["| axle | position (m) | static load (kN) |", "|---|---|---|"]
-    rows += [f"| {i + 1} | {x:.2f} | {p / 1000:.1f} |" for i, (x, p) in
-             enumerate(zip(vehicle.axle_offsets, vehicle.static_loads, strict=True))]  # fmt: skip
+    """HTML: the vehicle's name, total weight, axle positions and loads, and its modes on rigid ground."""
+    rows = "".join(f"<tr><td>{i + 1}</td><td>{x:.2f}</td><td>{p / 1000:.1f}</td></tr>" for i, (x, p) in
+                   enumerate(zip(vehicle.axle_offsets, vehicle.static_loads, strict=True)))  # fmt: skip
     listed = ", ".join(
         f"{m.frequency / (2 * np.pi):.2f} Hz (ζ {m.damping_ratio:.3f}, {100 * m.mass_share:.0f} % of mass)"
         for m in modes
     )
-    return "\n".join([f"Weight **{vehicle.weight / 1000:.1f} kN**. Modes on rigid ground: {listed}.", "", *rows])
+    return (f"<p><b>{html.escape(vehicle.name)}</b>, scaled to the case. Weight <b>{vehicle.weight / 1000:.1f} kN</b>. "
+            f"Modes on rigid ground: {listed}.</p>"
+            '<table class="vbi-axles"><thead><tr><th>axle</th><th>position (m)</th><th>static load (kN)</th></tr>'
+            f"</thead><tbody>{rows}</tbody></table>")  # fmt: skip

@@ -1,9 +1,10 @@
-"""Parametric studies in the dashboard: a family plot and an interaction map.
+"""Parametric studies in the dashboard: a family plot, an interaction map and Monte Carlo realisations.
 
-Each study runs core's batch sweep in a worker thread, so the page stays
-responsive; it reports progress, can be cancelled, and a point clicked on its
-plot loads that case into the main view. The fixed values come from the main
-view's sliders when the study is run.
+A study's grid is checked on the event loop without building its cases; the solving goes to the
+server's heavy lane of worker processes (:mod:`dashboard.jobs`), one task at a time, watched by a
+thread, so the page stays live for everyone. A study reports progress, can be cancelled, and a
+point clicked on its plot loads that case into the main view. The fixed values come from the
+main view's sliders when the study is run.
 """
 
 from __future__ import annotations
@@ -15,12 +16,14 @@ import numpy as np
 import panel as pn
 import param
 
-from core.case import NONDIMENSIONAL
 from core.montecarlo import monte_carlo
+from core.parameters import NONDIMENSIONAL
 from core.roughness import CLASSES
-from core.sweep import grid_cases, interaction_map, parse_values, sweep
+from core.sweep import StudyGrid, interaction_map, parse_values, sweep
 
 from . import plots
+from .jobs import HEAVY
+from .text import NOTICE_CSS, notice
 
 CHOICES = {plots.PARAMETER_LABELS[name]: name for name in NONDIMENSIONAL}
 
@@ -47,37 +50,47 @@ class _Study(pn.viewable.Viewer):
     def _values(self) -> dict[str, np.ndarray]:
         raise NotImplementedError
 
-    def _solve(self, values, base, progress, cancelled):
+    def _solve(self, values, base, progress, cancelled, executor):
         raise NotImplementedError
 
     def run(self, blocking: bool = False) -> None:
-        """Start the study (in a worker thread unless ``blocking``)."""
+        """Start the study (watched from a thread unless ``blocking``)."""
         if self.running:
             return
         try:
             values = self._values()
             base = self._explorer.case()
-            grid_cases(base, values)  # every value is validated before anything is solved
+            total = len(StudyGrid.of(base, values))  # every value is checked before anything is solved
         except ValueError as error:
             self.message = f"Not run: {error}"
             return
         self._cancel.clear()
         self.param.update(running=True, message="")
-        self._progress.param.update(value=0, max=max(int(np.prod([len(v) for v in values.values()])), 1), visible=True)
+        self._progress.param.update(value=0, max=max(total, 1), visible=True)
         self._run_button.disabled, self._cancel_button.disabled = True, False
+        dispatch = self._explorer.dispatch
+        executor = self._explorer.pool.lane(HEAVY)
 
-        def work():
-            try:
-                outcome = self._solve(values, base, self._report_progress, self._cancel.is_set)
-            except Exception as error:  # a study must never break the session
+        def progress(done: int, total: int) -> None:
+            dispatch(lambda: self._report_progress(done, total))
+
+        def finish(outcome, error) -> None:
+            if error is not None:
                 self.message = f"The study failed: {error}"
             else:
                 self.outcome = outcome
                 self.message = "" if _complete(outcome) else "Cancelled: the plot shows the cases done so far."
-            finally:
-                self.running = False
-                self._run_button.disabled, self._cancel_button.disabled = False, True
-                self._progress.visible = False
+            self.running = False
+            self._run_button.disabled, self._cancel_button.disabled = False, True
+            self._progress.visible = False
+
+        def work():
+            try:
+                outcome = self._solve(values, base, progress, self._cancel.is_set, executor)
+            except Exception as error:  # a study must never break the session
+                dispatch(lambda failure=error: finish(None, failure))
+            else:
+                dispatch(lambda: finish(outcome, None))
 
         if blocking:
             work()
@@ -93,7 +106,8 @@ class _Study(pn.viewable.Viewer):
 
     @param.depends("message")
     def _message_view(self):
-        return pn.pane.Alert(self.message, alert_type="warning", visible=bool(self.message))
+        return pn.pane.HTML(notice(self.message, "warning") if self.message else "", visible=bool(self.message),
+                            stylesheets=[NOTICE_CSS], sizing_mode="stretch_width")  # fmt: skip
 
     def _controls(self, *parameters) -> pn.Column:
         return pn.Column(
@@ -122,8 +136,8 @@ class FamilyStudy(_Study):
             raise ValueError("the horizontal axis and the family must be different parameters")
         return {self.x: parse_values(self.x, self.x_values), self.family: parse_values(self.family, self.family_values)}
 
-    def _solve(self, values, base, progress, cancelled):
-        return sweep(values, base, progress=progress, cancelled=cancelled)
+    def _solve(self, values, base, progress, cancelled, executor):
+        return sweep(values, base, progress=progress, cancelled=cancelled, executor=executor, pending=1)
 
     @param.depends("outcome", "measure")
     def plot(self):
@@ -165,9 +179,10 @@ class MapStudy(_Study):
             raise ValueError("the two axes must be different parameters")
         return {self.x: parse_values(self.x, self.x_values), self.y: parse_values(self.y, self.y_values)}
 
-    def _solve(self, values, base, progress, cancelled):
+    def _solve(self, values, base, progress, cancelled, executor):
         x_values, y_values = values[self.x], values[self.y]
-        return interaction_map(self.x, x_values, self.y, y_values, base, progress=progress, cancelled=cancelled)
+        return interaction_map(self.x, x_values, self.y, y_values, base, progress=progress, cancelled=cancelled,
+                               executor=executor, pending=1)  # fmt: skip
 
     @param.depends("outcome")
     def plot(self):
@@ -201,8 +216,9 @@ class RoughnessStudy(_Study):
             raise ValueError("choose a roughness class A–H first: a smooth road has one realisation")
         return {"seed": np.arange(explorer.seed, explorer.seed + explorer.realisations)}
 
-    def _solve(self, values, base, progress, cancelled):
-        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled)
+    def _solve(self, values, base, progress, cancelled, executor):
+        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled, executor=executor,
+                           pending=1)  # fmt: skip
 
     @param.depends("outcome")
     def plot(self):

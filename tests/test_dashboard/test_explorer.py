@@ -2,7 +2,6 @@
 
 import math
 
-import holoviews as hv
 import numpy as np
 import panel as pn
 import pytest
@@ -10,7 +9,7 @@ from panel.io.location import Location
 
 from core import Case, simulate
 from dashboard import explorer as explorer_module
-from dashboard import plots
+from dashboard import tasks
 from dashboard.explorer import Explorer
 from dashboard.presets import BRIDGES, CASES
 
@@ -20,9 +19,9 @@ def app():
     return Explorer()
 
 
-def curve(app, builder, label):
-    overlay = app.plot(builder)[()]
-    return next(element for element in overlay if isinstance(element, hv.Curve) and element.label == label)
+def plotted(app, plot, column):
+    """What the page's ``plot`` (deflection, error, loads, convergence) draws in ``column``."""
+    return np.asarray(app.plots.sources[plot].data[column])
 
 
 def test_default_view_shows_the_papers_fig4_case(app):
@@ -30,25 +29,23 @@ def test_default_view_shows_the_papers_fig4_case(app):
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
     assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=0.005)
     assert app.max_error_indicator.value == pytest.approx(100 * expected.max_error, abs=0.01)
-    coupled = curve(app, plots.deflection, "coupled vehicle")
-    np.testing.assert_allclose(coupled.dimension_values(1), expected.y_coupled)
-    np.testing.assert_allclose(coupled.dimension_values(0), expected.t)
+    np.testing.assert_allclose(plotted(app, "deflection", "y_coupled"), expected.y_coupled)
+    np.testing.assert_allclose(plotted(app, "deflection", "x"), expected.t)
     text = app.verdict_pane.object
     assert "Interaction matters here" in text and "5.18 %" in text
     assert "guideline says interaction matters" in text
 
 
 def test_moving_a_slider_changes_the_numbers_the_plot_and_the_gauge(app):
-    before = curve(app, plots.deflection, "coupled vehicle").dimension_values(1)
+    before = plotted(app, "deflection", "y_coupled")
     app.alpha = 0.2
     expected = simulate(Case(alpha=0.2))
-    after = curve(app, plots.deflection, "coupled vehicle").dimension_values(1)
+    after = plotted(app, "deflection", "y_coupled")
     assert len(after) != len(before) or not np.allclose(after, before)
     np.testing.assert_allclose(after, expected.y_coupled)
     assert app.gauge.value == pytest.approx(100 * expected.std_error, abs=0.005)
     assert app.speed == pytest.approx(expected.case.speed * 3.6)  # the physical panel follows
-    error = curve(app, plots.error, "").dimension_values(1)
-    np.testing.assert_allclose(error, 100 * expected.error)
+    np.testing.assert_allclose(plotted(app, "error", "error"), 100 * expected.error)
 
 
 def test_a_case_preset_applies(app):
@@ -83,7 +80,7 @@ def test_a_physical_input_recomputes_the_parameters(app):
 
 def test_a_rejected_input_shows_its_message_and_keeps_the_last_result(app):
     good = app.result
-    app.speed = 1800.0  # km/h: α far beyond the sliders
+    app.speed = 500.0  # km/h: α beyond the sliders' 0.5
     assert "alpha" in app.status and "outside the dashboard's range" in app.status
     assert app.result is good
     assert app.status_pane.visible
@@ -94,7 +91,7 @@ def test_a_rejected_input_shows_its_message_and_keeps_the_last_result(app):
 def test_a_non_converged_iteration_keeps_the_last_result(app, monkeypatch):
     good = app.result
     stalled = simulate(Case(kappa=2.0), max_iterations=2)
-    monkeypatch.setattr(explorer_module, "solve", lambda *args: stalled)
+    monkeypatch.setattr(tasks, "simulate", lambda *args, **kwargs: stalled)
     app.kappa = 2.0
     assert "did not converge" in app.status and "monolithic" in app.status
     assert app.result is good
@@ -152,18 +149,18 @@ def test_the_dashboard_holds_no_physics():
 
 def test_the_horizontal_axis_can_be_the_vehicle_position(app):
     app.x_axis = "position"
-    coupled = curve(app, plots.deflection, "coupled vehicle")
-    assert coupled.kdims[0].label == "leading wheel position x/L"
-    np.testing.assert_allclose(coupled.dimension_values(0), app.result.x / app.result.crossing.bridge.span)
-    assert coupled.dimension_values(0)[-1] == pytest.approx(1.0)
+    assert app.plots.deflection.xaxis[0].axis_label == "position of the leading wheel x/L"
+    x = plotted(app, "deflection", "x")
+    np.testing.assert_allclose(x, app.result.x / app.result.crossing.bridge.span)
+    assert x[-1] == pytest.approx(1.0)
 
 
 def test_an_internal_error_keeps_the_session_and_the_last_result(app, monkeypatch):
     good = app.result
 
-    def broken(*args):
+    def broken(*args, **kwargs):
         raise RuntimeError("numerics on fire")
 
-    monkeypatch.setattr(explorer_module, "solve", broken)
+    monkeypatch.setattr(tasks, "simulate", broken)
     app.alpha = 0.2
     assert "internal error (RuntimeError: numerics on fire)" in app.status and app.result is good

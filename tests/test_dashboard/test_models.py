@@ -8,7 +8,6 @@ from panel.io.location import Location
 
 from core import Case, ModalBridge, simulate
 from core.modes_file import table_from_bridge
-from dashboard import plots
 from dashboard.explorer import Explorer
 from dashboard.schematic import vehicle_svg
 
@@ -142,17 +141,18 @@ def test_the_vehicles_own_values_can_be_applied(app):
 def test_the_load_plot_follows_the_chosen_axle(app):
     app.vehicle_model = "five-axle"
     app.axle = 3
-    overlay = app.plot(plots.loads)[()]
-    coupled = next(element for element in overlay if getattr(element, "label", "") == "coupled")
     expected = app.result.load_coupled[2] / app.result.crossing.vehicle.static_loads[2]
-    assert np.allclose(coupled.dimension_values(1), expected)
-    assert overlay.opts.get().kwargs["title"] == "Load on axle 3 of 5 (1 leads)"
+    assert np.allclose(app.plots.sources["loads"].data["coupled"], expected)
+    assert app.plots.loads.title.text == "Load on axle 3 of 5 (1 leads)"
 
 
 @pytest.mark.parametrize(
-    "search", ["?bridge_kind=file", "?roughness=measured", "?bridge_kind=continuous&span_lengths=1,x"]
-)
-def test_a_link_to_a_model_that_cannot_be_rebuilt_falls_back_with_a_message(search):
+    "search, kept",
+    [("?bridge_kind=file", ("simple", "none", "18,24,18")), ("?roughness=measured", ("simple", "none", "18,24,18")),
+     ("?bridge_kind=continuous&span_lengths=1,x", ("continuous", "none", "18,24,18"))],
+    ids=["file", "measured", "bad-spans"],
+)  # fmt: skip
+def test_a_link_to_a_model_that_cannot_be_rebuilt_falls_back_key_by_key(search, kept):
     app = Explorer(location=Location(search=search))
     assert app.result is not None and app.status.startswith("Ignored from the link")
-    assert (app.bridge_kind, app.roughness) == ("simple", "none")
+    assert (app.bridge_kind, app.roughness, app.span_lengths) == kept

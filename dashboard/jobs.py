@@ -1,0 +1,221 @@
+"""Where the dashboard's work runs: worker processes, never the server's event loop.
+
+One event loop serves every session of a server, so a solve on it would freeze the whole
+class. Solves, studies and reports go instead to worker processes (a heavy solve cannot hold
+the GIL against the others), in two lanes: a fast lane for single cases, and a heavy lane for
+studies, reports and cases too large for the fast lane. A student running a 576-case map
+then holds the heavy lane only, and everyone's sliders stay live.
+
+Results are cached in the server, bounded in bytes, and keyed on the hashable case itself.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import threading
+from collections import OrderedDict
+from collections.abc import Callable
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+
+from core import budget
+
+from . import tasks
+from .tasks import Outcome
+
+FAST, HEAVY = "fast", "heavy"
+FAST_LANE_BYTES = 48 * 2**20  # a case whose estimated peak is above this goes to the heavy lane
+CACHE_BYTES = 96 * 2**20
+
+
+class ResultCache:
+    """Least recently used results, at most ``max_bytes`` of them in all (each counted by its pickled size)."""
+
+    def __init__(self, max_bytes: int = CACHE_BYTES):
+        self.max_bytes = max_bytes
+        self._entries: OrderedDict = OrderedDict()
+        self._bytes = 0
+        self._lock = threading.Lock()
+
+    def get(self, key):
+        with self._lock:
+            if key not in self._entries:
+                return None
+            self._entries.move_to_end(key)
+            return self._entries[key][0]
+
+    def put(self, key, value, size: int) -> None:
+        if size > self.max_bytes:
+            return
+        with self._lock:
+            if key in self._entries:
+                self._bytes -= self._entries.pop(key)[1]
+            self._entries[key] = (value, size)
+            self._bytes += size
+            while self._bytes > self.max_bytes:
+                _, (_, dropped) = self._entries.popitem(last=False)
+                self._bytes -= dropped
+
+    @property
+    def bytes(self) -> int:
+        return self._bytes
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+
+class WorkerPool:
+    """The server's worker processes, shared by its sessions: ``fast`` of them for single cases, ``heavy``
+    for studies, reports and large cases. A lane whose process died is replaced at its next use."""
+
+    def __init__(self, fast: int = 2, heavy: int = 1):
+        self._sizes = {FAST: fast, HEAVY: heavy}
+        self._executors: dict[str, ProcessPoolExecutor] = {}
+        self._lock = threading.Lock()
+
+    def _executor(self, lane: str) -> ProcessPoolExecutor:
+        with self._lock:
+            executor = self._executors.get(lane)
+            if executor is None:
+                for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+                    os.environ.setdefault(variable, "1")  # inherited by the workers as they start
+                executor = ProcessPoolExecutor(self._sizes[lane], mp_context=multiprocessing.get_context("spawn"),
+                                               initializer=tasks.start_worker)  # fmt: skip
+                self._executors[lane] = executor
+            return executor
+
+    def submit(self, lane: str, function: Callable, *args) -> Future:
+        """Run ``function(*args)`` in ``lane``; a pool broken by a dead worker is replaced once."""
+        for attempt in (1, 2):
+            executor = self._executor(lane)
+            try:
+                return executor.submit(function, *args)
+            except (BrokenProcessPool, RuntimeError):
+                with self._lock:
+                    if self._executors.get(lane) is executor:
+                        del self._executors[lane]
+                executor.shutdown(wait=False, cancel_futures=True)
+                if attempt == 2:
+                    raise
+        raise AssertionError("unreachable")
+
+    def lane(self, lane: str) -> Executor:
+        """An Executor that submits to ``lane``, for :func:`core.sweep.sweep`."""
+        return _Lane(self, lane)
+
+    def shutdown(self) -> None:
+        with self._lock:
+            executors, self._executors = list(self._executors.values()), {}
+        for executor in executors:
+            executor.shutdown(wait=True, cancel_futures=True)
+
+
+class _Lane(Executor):
+    def __init__(self, pool: WorkerPool, lane: str):
+        self._pool, self._name = pool, lane
+
+    def submit(self, function, /, *args, **kwargs):
+        if kwargs:
+            raise TypeError("a lane takes positional arguments only")
+        return self._pool.submit(self._name, function, *args)
+
+
+class InlinePool:
+    """The same interface, solving at once in this process: for tests and scripts without a server."""
+
+    def submit(self, lane: str, function: Callable, *args) -> Future:
+        future: Future = Future()
+        future.set_result(function(*args))
+        return future
+
+    def lane(self, lane: str) -> Executor | None:
+        return None  # core.sweep then solves in-process
+
+    def shutdown(self) -> None:
+        pass
+
+
+def lane_for(case, method: str) -> str:
+    """The fast lane for cases estimated small, the heavy one otherwise (raises ValueError over the budget)."""
+    estimate = budget.check(budget.cost(case.crossing(), method))
+    return FAST if estimate.bytes <= FAST_LANE_BYTES else HEAVY
+
+
+class LatestSolve:
+    """One session's single-case solves: at most one running, and only the newest request waiting.
+
+    A new request supersedes one still waiting, so a dragged slider never queues its past values.
+    ``deliver(key, outcome)`` is called for each finished solve, through ``dispatch`` (which runs a
+    callable on the session's own thread); ``busy(flag)`` says when solving starts and stops.
+    """
+
+    def __init__(self, pool, cache: ResultCache, dispatch: Callable, deliver: Callable, busy: Callable):
+        self._pool, self._cache, self._dispatch = pool, cache, dispatch
+        self._deliver, self._busy = deliver, busy
+        self._waiting = None
+        self._running = False
+        self.closed = False
+
+    def request(self, case, method: str, tol: float) -> None:
+        """Solve ``case`` (or take it from the cache); called on the session's thread."""
+        key = (case, method, tol)
+        cached = self._cache.get(key)
+        if cached is not None:
+            self._waiting = None
+            self._deliver(key, Outcome("ok", cached))
+            return
+        self._waiting = key
+        if not self._running:
+            self._next()
+
+    def _next(self) -> None:
+        key, self._waiting = self._waiting, None
+        if key is None or self.closed:
+            self._running = False
+            self._busy(False)
+            return
+        self._running = True
+        self._busy(True)
+        case, method, tol = key
+        try:
+            future = self._pool.submit(lane_for(case, method), tasks.solve, case, method, tol)
+        except ValueError as error:  # over the budget: refused before anything runs
+            future = Future()
+            future.set_result(Outcome("refused", message=str(error)))
+        except (BrokenProcessPool, RuntimeError) as error:
+            future = Future()
+            future.set_result(Outcome("failed", message=f"the server's workers are unavailable ({error})"))
+        future.add_done_callback(lambda done: self._dispatch(lambda: self._finished(key, done)))
+
+    def _finished(self, key, future: Future) -> None:
+        try:
+            outcome = future.result()
+        except BrokenProcessPool:
+            outcome = Outcome("failed", message="the worker solving this case stopped (out of memory?); try again")
+        except Exception as error:
+            outcome = Outcome("failed", message=f"{type(error).__name__}: {error}")
+        if outcome.ok:
+            self._cache.put(key, outcome.payload, outcome.size)
+        try:
+            if not self.closed:
+                self._deliver(key, outcome)
+        finally:  # whatever showing it did, the next request must still run
+            self._next()
+
+
+_SERVER_POOL: WorkerPool | None = None
+_SERVER_CACHE = ResultCache()
+
+
+def server_pool() -> WorkerPool:
+    """The worker pool of this server process, started on first use (shared by all its sessions)."""
+    global _SERVER_POOL
+    if _SERVER_POOL is None:
+        _SERVER_POOL = WorkerPool()
+    return _SERVER_POOL
+
+
+def server_cache() -> ResultCache:
+    """The result cache of this server process."""
+    return _SERVER_CACHE

@@ -1,0 +1,159 @@
+"""The single case's four plots, as Bokeh figures whose data sources are refilled in place.
+
+These plots change on every slider move of every session, so they skip HoloViews' per-update
+machinery (15–20 ms per plot on the server, against about 0.1 ms to refill a Bokeh source;
+``benchmarks/bench_server.py``). The studies' plots, drawn once per run, stay in
+:mod:`dashboard.plots`. Ranges follow the data (Bokeh's DataRange1d) until the user zooms;
+the reset tool returns to them. The same figures, filled once, go into reports.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from bokeh.models import BoxAnnotation, ColumnDataSource, DataRange1d, HoverTool, Legend, LegendItem, Span
+from bokeh.plotting import figure
+
+from core import THRESHOLD
+
+COLORS = {"constant": "#555555", "initial": "#1f5fbf", "coupled": "#c8102e", "residual": "#6a3d9a",
+          "band": "#1e7d32"}  # fmt: skip
+X_AXES = {"time": ("t", "time t (s)"), "position": ("x_over_l", "position of the leading wheel x/L")}
+TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
+
+
+def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
+    """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one)."""
+    static = result.crossing.vehicle.static_loads[:, None]
+    axles = len(static)
+    index = min(max(axle, 1), axles) - 1
+    return {
+        "x_axis": x_axis,
+        "t": result.t,
+        "x_over_l": result.x / result.crossing.bridge.span,
+        "y_constant_force": result.y_constant_force,
+        "y_initial": result.y_initial,
+        "y_coupled": result.y_coupled,
+        "error_percent": 100 * result.error,
+        "load_initial": (result.load_initial / static)[index],
+        "load_coupled": (result.load_coupled / static)[index],
+        "load_title": "Wheel load" if axles == 1 else f"Load on axle {index + 1} of {axles} (1 leads)",
+        "residuals": np.asarray(result.residuals, dtype=float),
+        "tol": result.tol,
+        "method": result.method,
+    }
+
+
+def _figure(title: str, y_label: str, height: int, **options):
+    plot = figure(title=title, height=height, sizing_mode="stretch_width", tools=TOOLS, toolbar_location="above",
+                  x_range=DataRange1d(range_padding=0.02), y_axis_label=y_label, **options)  # fmt: skip
+    plot.toolbar.logo = None
+    return plot
+
+
+def _legend(plot, items: list[tuple[str, object]]) -> Legend:
+    """A legend below the plot, where it covers no curve."""
+    legend = Legend(items=[LegendItem(label=label, renderers=[renderer]) for label, renderer in items],
+                    orientation="horizontal", location="center", click_policy="hide")  # fmt: skip
+    plot.add_layout(legend, "below")
+    return legend
+
+
+class CasePlots:
+    """The deflection, error, wheel-load and convergence figures of one session."""
+
+    def __init__(self):
+        self.sources = {
+            "deflection": ColumnDataSource({"x": [], "y_constant_force": [], "y_initial": [], "y_coupled": []}),
+            "error": ColumnDataSource({"x": [], "error": []}),
+            "loads": ColumnDataSource({"x": [], "initial": [], "coupled": []}),
+            "convergence": ColumnDataSource({"iteration": [], "residual": []}),
+        }
+        self.deflection = self._deflection()
+        self.error = self._error()
+        self.loads = self._loads()
+        self.convergence = self._convergence()
+
+    @property
+    def figures(self) -> dict:
+        return {"deflection": self.deflection, "error": self.error, "loads": self.loads,
+                "convergence": self.convergence}  # fmt: skip
+
+    def _deflection(self):
+        source = self.sources["deflection"]
+        plot = _figure("Midspan deflection", "deflection y / y_st (downward)", 330,
+                       y_range=DataRange1d(flipped=True, range_padding=0.05))  # fmt: skip
+        constant = plot.line("x", "y_constant_force", source=source, color=COLORS["constant"], line_width=2.5,
+                             line_dash="dashed")  # fmt: skip
+        initial = plot.line("x", "y_initial", source=source, color=COLORS["initial"], line_width=2.5)
+        coupled = plot.line("x", "y_coupled", source=source, color=COLORS["coupled"], line_width=3)
+        self._deflection_legend = _legend(plot, [("constant moving force", constant),
+                                                 ("initial wheel loads (uncoupled)", initial),
+                                                 ("coupled vehicle", coupled)])  # fmt: skip
+        plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@y_coupled{0.000}"),
+                                                                ("uncoupled", "@y_initial{0.000}")]))  # fmt: skip
+        return plot
+
+    def _error(self):
+        source = self.sources["error"]
+        plot = _figure("Error of ignoring interaction ε(t) = (y − y_in) / y_st", "error ε (% of y_st)", 260,
+                       y_range=DataRange1d(range_padding=0.1))  # fmt: skip
+        limit = 100 * THRESHOLD
+        plot.add_layout(BoxAnnotation(bottom=-limit, top=limit, fill_color=COLORS["band"], fill_alpha=0.15,
+                                      line_color=COLORS["band"], line_dash="dotted"))  # fmt: skip
+        line = plot.line("x", "error", source=source, color=COLORS["coupled"], line_width=2.5)
+        plot.add_tools(HoverTool(renderers=[line], tooltips=[("x", "@x{0.000}"), ("ε (%)", "@error{0.00}")]))
+        return plot
+
+    def _loads(self):
+        source = self.sources["loads"]
+        plot = _figure("Wheel load", "wheel load P / static load", 260, y_range=DataRange1d(range_padding=0.1))
+        plot.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
+        initial = plot.line("x", "initial", source=source, color=COLORS["initial"], line_width=2.5)
+        coupled = plot.line("x", "coupled", source=source, color=COLORS["coupled"], line_width=2.5)
+        _legend(plot, [("initial (rigid road)", initial), ("coupled", coupled)])
+        plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@coupled{0.000}"),
+                                                                ("initial", "@initial{0.000}")]))  # fmt: skip
+        return plot
+
+    def _convergence(self):
+        source = self.sources["convergence"]
+        plot = _figure("Convergence of the iteration", "relative change of the deflection", 220, y_axis_type="log")
+        plot.xaxis.axis_label = "iteration"
+        plot.line("iteration", "residual", source=source, color=COLORS["residual"], line_width=2.5)
+        plot.scatter("iteration", "residual", source=source, color=COLORS["residual"], size=6)
+        self._tolerance = Span(location=1e-4, dimension="width", line_color="black", line_dash="dashed")
+        plot.add_layout(self._tolerance)
+        return plot
+
+    def update(self, data: dict) -> None:
+        """Refill every source from a :func:`frame` (None clears them)."""
+        if data is None:
+            for source in self.sources.values():
+                source.data = {name: [] for name in source.data}
+            return
+        key, label = X_AXES[data["x_axis"]]
+        x = data[key]
+        self.sources["deflection"].data = {"x": x, "y_constant_force": data["y_constant_force"],
+                                           "y_initial": data["y_initial"], "y_coupled": data["y_coupled"]}  # fmt: skip
+        self.sources["error"].data = {"x": x, "error": data["error_percent"]}
+        self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
+        residuals = data["residuals"]
+        self.sources["convergence"].data = {"iteration": np.arange(1, len(residuals) + 1), "residual": residuals}
+        for plot in (self.deflection, self.error, self.loads):
+            if plot.xaxis[0].axis_label != label:
+                plot.xaxis.axis_label = label
+        if self.loads.title.text != data["load_title"]:
+            self.loads.title.text = data["load_title"]
+        iterative = data["method"] == "iterative" and len(residuals)
+        title = f"Convergence: {len(residuals)} iterations" if iterative else "Convergence: direct solve, no iterations"
+        if self.convergence.title.text != title:
+            self.convergence.title.text = title
+        if iterative and self._tolerance.location != data["tol"]:
+            self._tolerance.location = data["tol"]
+
+
+def figures_for(result) -> dict:
+    """The four figures filled with ``result``, for a report."""
+    plots = CasePlots()
+    plots.update(frame(result, "time"))
+    return plots.figures

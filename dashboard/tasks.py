@@ -1,0 +1,67 @@
+"""What the dashboard's worker processes run. Imports core only, so that a worker starts light.
+
+Each task returns an :class:`Outcome` instead of raising, so that a refused or failed solve is
+a message in the page of the session that asked, and never an exception in the server.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import resource
+from dataclasses import dataclass
+
+from core import simulate
+
+WORKER_ADDRESS_SPACE = 4 * 2**30  # bytes: a runaway allocation fails in the worker, not on the machine
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A task's end: ``status`` "ok" with ``payload``, "refused" (bad input) or "failed" (a bug), with ``message``.
+
+    ``size`` is the pickled payload's length in bytes, what the server's cache counts.
+    """
+
+    status: str
+    payload: object = None
+    message: str = ""
+    size: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def start_worker() -> None:
+    """Initialise a worker: one BLAS thread (workers share the cores), and a cap on its address space."""
+    for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[variable] = "1"
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    limit = WORKER_ADDRESS_SPACE if hard == resource.RLIM_INFINITY else min(WORKER_ADDRESS_SPACE, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+
+
+def guarded(function, *args, **kwargs) -> Outcome:
+    """``function(*args, **kwargs)`` as an Outcome: ValueError is a refusal, anything else a failure."""
+    try:
+        payload = function(*args, **kwargs)
+    except ValueError as error:
+        return Outcome("refused", message=str(error))
+    except MemoryError:
+        return Outcome("refused", message="this case ran out of the memory a worker may use; make it smaller")
+    except Exception as error:  # a bug: reported to the session, never raised in the server
+        return Outcome("failed", message=f"{type(error).__name__}: {error}")
+    return Outcome("ok", payload, size=len(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)))
+
+
+def solve(case, method: str, tol: float) -> Outcome:
+    """One case, as :func:`core.simulate`."""
+    return guarded(simulate, case, method=method, tol=tol)
+
+
+def report(result, options: dict) -> Outcome:
+    """A report's HTML (:func:`dashboard.report.render_report`) for a result and its studies."""
+    from .report import render_report  # Bokeh and HoloViews: only in the worker that writes reports
+
+    return guarded(render_report, result, **options)

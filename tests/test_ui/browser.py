@@ -1,0 +1,41 @@
+"""Reading the served page from Chromium: what BokehJS shows, and waiting for it to change."""
+
+from pathlib import Path
+from urllib.parse import urlparse
+
+from core import simulate
+
+STATE_JS = (Path(__file__).parent / "bokeh_state.js").read_text()
+
+
+def state(page):
+    return page.evaluate(STATE_JS)
+
+
+def gauge_value(page) -> float:
+    return state(page)["gauge"]
+
+
+def sigma_percent(case) -> float:
+    """What the gauge should read for ``case``: σ_ε in percent, to two decimals."""
+    return round(100 * simulate(case).std_error, 2)
+
+
+def wait_for_gauge(page, value: float, timeout=20_000):
+    page.wait_for_function(f"(value) => ({STATE_JS})().gauge === value", arg=value, timeout=timeout)
+
+
+def wait_until_changed(page, before: str, timeout=20_000):
+    page.wait_for_function(f"(before) => ({STATE_JS})().fingerprint !== before", arg=before, timeout=timeout)
+
+
+def open_app(page, url):
+    page.goto(url)
+    page.wait_for_selector("canvas", timeout=30_000)
+    page.wait_for_function(f"() => ({STATE_JS})().gauge !== null", timeout=30_000)
+
+
+def off_machine(requests):
+    allowed = {"127.0.0.1"}
+    return [url for url in requests if urlparse(url.removeprefix("blob:")).hostname not in allowed
+            and not url.startswith("data:")]  # fmt: skip
