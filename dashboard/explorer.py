@@ -50,6 +50,7 @@ MAX_UPLOAD_BYTES = 2_000_000
 CHOOSE = "—"
 TOLERANCES = {"0.02 (the paper's)": 0.02, "1e-3": 1e-3, "1e-4 (default)": 1e-4, "1e-6": 1e-6}
 LAST_GOOD = "The plots show the last good case."
+BUSY_DELAY_MS = 300
 
 ABOUT = f"""
 **What am I looking at?** A heavy vehicle (the paper's sprung mass on a spring and damper, or a
@@ -187,14 +188,17 @@ class Explorer(pn.viewable.Viewer):
 
     # -- the session's thread -------------------------------------------------------------
     def dispatch(self, callback) -> None:
-        """Run ``callback`` on this session's thread, holding its document (at once outside a server)."""
+        """Run ``callback`` on this session's thread with its document locked (at once outside a server).
+
+        The plots are plain Bokeh models, which may change only under the document lock: Panel runs widget
+        callbacks without it, so every redraw comes through here, on the next tick."""
         document = self._document
         if document is None:
             callback()
             return
 
         def run():
-            with set_curdoc(document), pn.io.hold():
+            with set_curdoc(document):
                 callback()
 
         try:
@@ -272,11 +276,10 @@ class Explorer(pn.viewable.Viewer):
 
     def _use_upload(self, name: str, value: str):
         """Switch ``name`` to the uploaded file, or solve again if it already uses it."""
-        with pn.io.hold():
-            if getattr(self, name) == value:
-                self._nondimensional_changed()
-            else:
-                setattr(self, name, value)
+        if getattr(self, name) == value:
+            self._nondimensional_changed()
+        else:
+            setattr(self, name, value)
 
     def _uploaded(self, event):
         """Check an uploaded modes file; on success use it."""
@@ -317,9 +320,8 @@ class Explorer(pn.viewable.Viewer):
     def _nondimensional_changed(self):
         if self._syncing:
             return
-        with pn.io.hold():
-            if self._sync_physical():
-                self._solve()
+        if self._sync_physical():
+            self._solve()
 
     @param.depends(*BRIDGE, *VEHICLE, watch=True)
     def _physical_changed(self):
@@ -343,10 +345,9 @@ class Explorer(pn.viewable.Viewer):
         except ValueError as error:
             self._refuse(str(error))
             return
-        with pn.io.hold():
-            with self._synchronising():
-                self.param.update(values)
-            self._solve()
+        with self._synchronising():
+            self.param.update(values)
+        self._solve()
 
     @param.depends("method", "tol", watch=True)
     def _solver_changed(self):
@@ -356,14 +357,12 @@ class Explorer(pn.viewable.Viewer):
     @param.depends("case_preset", watch=True)
     def _apply_case_preset(self):
         if self.case_preset in CASES:
-            with pn.io.hold():
-                self.param.update(CASES[self.case_preset])
+            self.param.update(CASES[self.case_preset])
 
     @param.depends("bridge_preset", watch=True)
     def _apply_bridge_preset(self):
         if self.bridge_preset in BRIDGES:
-            with pn.io.hold():
-                self.param.update(BRIDGES[self.bridge_preset])
+            self.param.update(BRIDGES[self.bridge_preset])
 
     # -- solving --------------------------------------------------------------------------
     def _solve(self):
@@ -419,7 +418,17 @@ class Explorer(pn.viewable.Viewer):
 
     @param.depends("computing", watch=True)
     def _show_computing(self):
-        self._busy.object = notice("Computing…", "info") if self.computing else ""
+        """Say "Computing…" only for a solve still running after BUSY_DELAY: most finish sooner, and a notice
+        flashing on and off would cost two page updates each time."""
+        if not self.computing:
+            if self._busy.object:
+                self._busy.object = ""
+        elif self._document is not None:
+            self._document.add_timeout_callback(self._show_if_still_computing, BUSY_DELAY_MS)
+
+    def _show_if_still_computing(self) -> None:
+        if self.computing and not self._busy.object:
+            self._busy.object = notice("Computing…", "info")
 
     # -- the URL --------------------------------------------------------------------------
     def query(self) -> dict[str, str]:
@@ -501,11 +510,13 @@ class Explorer(pn.viewable.Viewer):
     # -- views ----------------------------------------------------------------------------
     @param.depends("result", "x_axis", "axle", watch=True)
     def _redraw(self):
+        self.dispatch(self._draw)
+
+    def _draw(self):
         if self.result is None:
             return
-        with pn.io.hold():
-            self.plots.update(live.frame(self.result, self.x_axis, self.axle))
-            self._show_indicators()
+        self.plots.update(live.frame(self.result, self.x_axis, self.axle))
+        self._show_indicators()
 
     def _show_indicators(self):
         sigma = 100 * self.result.std_error
@@ -564,12 +575,15 @@ class Explorer(pn.viewable.Viewer):
             pn.pane.Markdown("**Bridge**"), bridge, pn.pane.Markdown("**Vehicle**"), vehicle,
             pn.pane.Markdown("Edits here recompute α, γ, κ and h_s (and the reverse).", styles={"font-size": "0.8em"}),
         )  # fmt: skip
-        advanced = pn.Card(
+        solver = pn.Column(
             pn.Param(self.param, parameters=list(SOLVER) + ["x_axis", "axle"], show_name=False,
                      widgets={"axle": pn.widgets.IntInput}),
-            title="Advanced", collapsed=True, sizing_mode="stretch_width",
+            # Built when the tab is first shown: the figure costs the server 25–35 ms to make.
+            pn.param.ParamFunction(lambda: pn.pane.Bokeh(self.plots.convergence, sizing_mode="stretch_width"),
+                                   lazy=True),
+            sizing_mode="stretch_width",
         )  # fmt: skip
-        model = pn.Card(
+        model = pn.Column(
             pn.Param(self.param, parameters=list(MODEL), show_name=False,
                      widgets={"seed": pn.widgets.IntInput, "approach": pn.widgets.FloatInput,
                               "tyre_patch": pn.widgets.FloatInput}),
@@ -580,17 +594,19 @@ class Explorer(pn.viewable.Viewer):
             pn.pane.Markdown("Measured road profile (CSV rows x, height in metres from the entry):",
                              styles={"font-size": "0.8em"}),
             self._profile_upload,
-            title="Vehicle, bridge and road", collapsed=False, sizing_mode="stretch_width",
+            sizing_mode="stretch_width",
         )  # fmt: skip
         presets = pn.Param(self.param, parameters=["case_preset", "bridge_preset"], show_name=False)
-        tabs = pn.Tabs(("Non-dimensional", pn.Column(nondimensional, hints)), ("Physical units", physical))
-        report = pn.Card(
+        report = pn.Column(
             pn.Param(self.param, parameters=["report_title", "report_notes"], show_name=False,
                      widgets={"report_notes": pn.widgets.TextAreaInput}),
             self._download,
-            title="Report", collapsed=False, sizing_mode="stretch_width",
+            sizing_mode="stretch_width",
         )  # fmt: skip
-        return pn.Column(presets, self.bridge_note, tabs, model, advanced, report, sizing_mode="stretch_width")
+        # Dynamic: a tab's widgets are built when it is first shown, so a page opens with a sixth of them.
+        tabs = pn.Tabs(("Case", pn.Column(nondimensional, hints)), ("Physical", physical), ("Model", model),
+                       ("Solver", solver), ("Report", report), dynamic=True, sizing_mode="stretch_width")  # fmt: skip
+        return pn.Column(presets, self.bridge_note, tabs, sizing_mode="stretch_width")
 
     def _studies(self):
         return self._family_study, self._map_study
@@ -598,8 +614,8 @@ class Explorer(pn.viewable.Viewer):
     def _outputs(self):
         indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,
                             sizing_mode="stretch_width")  # fmt: skip
-        figures = {name: pn.pane.Bokeh(figure, sizing_mode="stretch_width")
-                   for name, figure in self.plots.figures.items()}  # fmt: skip
+        figures = {name: pn.pane.Bokeh(self.plots.figure(name), sizing_mode="stretch_width")
+                   for name in ("deflection", "error", "loads")}  # fmt: skip
         return pn.Column(
             pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"),
             self._status,
@@ -607,7 +623,6 @@ class Explorer(pn.viewable.Viewer):
             indicators,
             figures["deflection"],
             pn.Row(figures["error"], figures["loads"], sizing_mode="stretch_width"),
-            figures["convergence"],
             pn.Card(self._vehicle_drawing, self._vehicle_text, title="The vehicle", collapsed=False,
                     sizing_mode="stretch_width"),
             sizing_mode="stretch_width",
@@ -646,6 +661,10 @@ class Explorer(pn.viewable.Viewer):
             accent="#1f4e79",
             sidebar_width=380,
             main_layout=None,
+            # Panel sets every session's busy spinner on each callback of any session (one list per
+            # process), so each update would cost more the more students are connected. The page says
+            # "Computing…" itself.
+            busy_indicator=None,
         )
 
     def __panel__(self):

@@ -146,37 +146,49 @@ class LatestSolve:
     """One session's single-case solves: at most one running, and only the newest request waiting.
 
     A new request supersedes one still waiting, so a dragged slider never queues its past values.
-    ``deliver(key, outcome)`` is called for each finished solve, through ``dispatch`` (which runs a
-    callable on the session's own thread); ``busy(flag)`` says when solving starts and stops.
+    ``deliver(key, outcome)`` is called, through ``dispatch`` (which runs a callable on the session's
+    own thread with its document locked), for each finished solve newer than the last one delivered:
+    a slow solve never replaces a newer result taken from the cache. ``busy(flag)`` says when solving
+    starts and stops.
     """
 
     def __init__(self, pool, cache: ResultCache, dispatch: Callable, deliver: Callable, busy: Callable):
         self._pool, self._cache, self._dispatch = pool, cache, dispatch
         self._deliver, self._busy = deliver, busy
-        self._waiting = None
+        self._waiting = None  # (sequence, key) of the newest request not yet started
         self._running = False
+        self._requests = 0
+        self._delivered = 0  # the sequence number of the last outcome delivered
         self.closed = False
 
     def request(self, case, method: str, tol: float) -> None:
         """Solve ``case`` (or take it from the cache); called on the session's thread."""
+        self._requests += 1
         key = (case, method, tol)
         cached = self._cache.get(key)
         if cached is not None:
             self._waiting = None
-            self._deliver(key, Outcome("ok", cached))
+            sequence = self._requests
+            self._dispatch(lambda: self._hand_over(sequence, key, Outcome("ok", cached)))
             return
-        self._waiting = key
+        self._waiting = (self._requests, key)
         if not self._running:
             self._next()
 
+    def _hand_over(self, sequence: int, key, outcome: Outcome) -> None:
+        if sequence > self._delivered and not self.closed:
+            self._delivered = sequence
+            self._deliver(key, outcome)
+
     def _next(self) -> None:
-        key, self._waiting = self._waiting, None
-        if key is None or self.closed:
+        waiting, self._waiting = self._waiting, None
+        if waiting is None or self.closed:
             self._running = False
             self._busy(False)
             return
         self._running = True
         self._busy(True)
+        sequence, key = waiting
         case, method, tol = key
         try:
             future = self._pool.submit(lane_for(case, method), tasks.solve, case, method, tol)
@@ -186,9 +198,9 @@ class LatestSolve:
         except (BrokenProcessPool, RuntimeError) as error:
             future = Future()
             future.set_result(Outcome("failed", message=f"the server's workers are unavailable ({error})"))
-        future.add_done_callback(lambda done: self._dispatch(lambda: self._finished(key, done)))
+        future.add_done_callback(lambda done: self._dispatch(lambda: self._finished(sequence, key, done)))
 
-    def _finished(self, key, future: Future) -> None:
+    def _finished(self, sequence: int, key, future: Future) -> None:
         try:
             outcome = future.result()
         except BrokenProcessPool:
@@ -198,8 +210,7 @@ class LatestSolve:
         if outcome.ok:
             self._cache.put(key, outcome.payload, outcome.size)
         try:
-            if not self.closed:
-                self._deliver(key, outcome)
+            self._hand_over(sequence, key, outcome)
         finally:  # whatever showing it did, the next request must still run
             self._next()
 

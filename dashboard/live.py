@@ -59,7 +59,13 @@ def _legend(plot, items: list[tuple[str, object]]) -> Legend:
 
 
 class CasePlots:
-    """The deflection, error, wheel-load and convergence figures of one session."""
+    """The deflection, error, wheel-load and convergence figures of one session.
+
+    The sources always exist; a figure (25–35 ms of the server's time each) is built when first
+    asked for, so a page that never shows the convergence plot never pays for it.
+    """
+
+    NAMES = ("deflection", "error", "loads", "convergence")
 
     def __init__(self):
         self.sources = {
@@ -68,15 +74,25 @@ class CasePlots:
             "loads": ColumnDataSource({"x": [], "initial": [], "coupled": []}),
             "convergence": ColumnDataSource({"iteration": [], "residual": []}),
         }
-        self.deflection = self._deflection()
-        self.error = self._error()
-        self.loads = self._loads()
-        self.convergence = self._convergence()
+        self._built: dict = {}
+        self._data = None
+
+    def figure(self, name: str):
+        """The figure ``name`` (one of NAMES), built on first use."""
+        if name not in self._built:
+            self._built[name] = getattr(self, f"_{name}")()
+            if self._data is not None:
+                self._label(name, self._data)
+        return self._built[name]
+
+    deflection = property(lambda self: self.figure("deflection"))
+    error = property(lambda self: self.figure("error"))
+    loads = property(lambda self: self.figure("loads"))
+    convergence = property(lambda self: self.figure("convergence"))
 
     @property
     def figures(self) -> dict:
-        return {"deflection": self.deflection, "error": self.error, "loads": self.loads,
-                "convergence": self.convergence}  # fmt: skip
+        return {name: self.figure(name) for name in self.NAMES}
 
     def _deflection(self):
         source = self.sources["deflection"]
@@ -126,12 +142,9 @@ class CasePlots:
         return plot
 
     def update(self, data: dict) -> None:
-        """Refill every source from a :func:`frame` (None clears them)."""
-        if data is None:
-            for source in self.sources.values():
-                source.data = {name: [] for name in source.data}
-            return
-        key, label = X_AXES[data["x_axis"]]
+        """Refill every source from a :func:`frame`, and the labels of the figures built so far."""
+        self._data = data
+        key, _ = X_AXES[data["x_axis"]]
         x = data[key]
         self.sources["deflection"].data = {"x": x, "y_constant_force": data["y_constant_force"],
                                            "y_initial": data["y_initial"], "y_coupled": data["y_coupled"]}  # fmt: skip
@@ -139,17 +152,26 @@ class CasePlots:
         self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
         residuals = data["residuals"]
         self.sources["convergence"].data = {"iteration": np.arange(1, len(residuals) + 1), "residual": residuals}
-        for plot in (self.deflection, self.error, self.loads):
+        for name in self._built:
+            self._label(name, data)
+
+    def _label(self, name: str, data: dict) -> None:
+        """Titles and axis labels that follow the data (set only when they change: each is a message)."""
+        plot = self._built[name]
+        if name in ("deflection", "error", "loads"):
+            label = X_AXES[data["x_axis"]][1]
             if plot.xaxis[0].axis_label != label:
                 plot.xaxis.axis_label = label
-        if self.loads.title.text != data["load_title"]:
-            self.loads.title.text = data["load_title"]
-        iterative = data["method"] == "iterative" and len(residuals)
-        title = f"Convergence: {len(residuals)} iterations" if iterative else "Convergence: direct solve, no iterations"
-        if self.convergence.title.text != title:
-            self.convergence.title.text = title
-        if iterative and self._tolerance.location != data["tol"]:
-            self._tolerance.location = data["tol"]
+        if name == "loads" and plot.title.text != data["load_title"]:
+            plot.title.text = data["load_title"]
+        if name == "convergence":
+            residuals = data["residuals"]
+            iterative = data["method"] == "iterative" and len(residuals)
+            title = f"Convergence: {len(residuals)} iterations" if iterative else "Convergence: direct solve"
+            if plot.title.text != title:
+                plot.title.text = title
+            if iterative and self._tolerance.location != data["tol"]:
+                self._tolerance.location = data["tol"]
 
 
 def figures_for(result) -> dict:

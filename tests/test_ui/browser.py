@@ -1,5 +1,6 @@
 """Reading the served page from Chromium: what BokehJS shows, and waiting for it to change."""
 
+import re
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -39,3 +40,8 @@ def off_machine(requests):
     allowed = {"127.0.0.1"}
     return [url for url in requests if urlparse(url.removeprefix("blob:")).hostname not in allowed
             and not url.startswith("data:")]  # fmt: skip
+
+
+def open_tab(page, name: str) -> None:
+    """Show the (sidebar or main) tab titled exactly ``name``; a tab's widgets exist once it is shown."""
+    page.locator(".bk-tab").filter(has_text=re.compile(f"^{re.escape(name)}$")).click()

@@ -6,6 +6,7 @@ from browser import (
     gauge_value,
     off_machine,
     open_app,
+    open_tab,
     sigma_percent,
     state,
     wait_for_gauge,
@@ -19,9 +20,9 @@ from core import Case
 def test_the_page_loads_with_every_widget_and_plot_and_nothing_else(served_app, watched_page):
     page = watched_page
     open_app(page, served_app)
-    # six case sliders, the two dampings again in the physical tab, and the modes under Advanced
-    expect(page.locator(".noUi-handle")).to_have_count(9)
-    assert page.locator("canvas").count() >= 5  # the gauge and four plots
+    # the six case sliders; the other sidebar tabs are built when first shown
+    expect(page.locator(".noUi-handle")).to_have_count(6)
+    assert page.locator("canvas").count() >= 4  # the gauge and three plots (convergence: under Solver)
     expect(page.locator("body")).to_contain_text("Interaction matters here")
     expect(page.locator("body")).to_contain_text("Green & D. Cebon")
     assert gauge_value(page) == sigma_percent(Case())
@@ -108,6 +109,7 @@ def test_export_report_downloads_the_case_on_screen(served_app, watched_page, tm
     page = watched_page
     open_app(page, served_app + "?alpha=0.15")
     with page.expect_download(timeout=60_000) as download:
+        open_tab(page, "Report")
         page.get_by_role("button", name="Export report").click()
     path = tmp_path / "report.html"
     download.value.save_as(path)
@@ -122,6 +124,7 @@ def test_picking_a_vehicle_redraws_the_plot_the_gauge_and_the_schematic(served_a
     page = watched_page
     open_app(page, served_app)
     before = state(page)["fingerprint"]
+    open_tab(page, "Model")
     picker = page.locator("select", has=page.locator("option", has_text="five-axle"))
     picker.select_option(label=DESCRIPTIONS["five-axle"])
     wait_until_changed(page, before)
@@ -138,6 +141,7 @@ def test_uploading_a_modes_file_solves_that_bridge(served_app, watched_page):
     page = watched_page
     open_app(page, served_app)
     before = state(page)["fingerprint"]
+    open_tab(page, "Model")
     page.locator("input[type=file][accept='.csv,.json']").set_input_files(str(path))
     wait_until_changed(page, before)
     wait_for_gauge(page, sigma_percent(Case(modes_table=read_modes(path))))
@@ -149,6 +153,7 @@ def test_a_rough_road_runs_realisations_and_shows_their_distribution(served_app,
     page = watched_page
     open_app(page, served_app)
     before = state(page)["fingerprint"]
+    open_tab(page, "Model")
     page.locator("select", has=page.locator("option", has_text="measured")).select_option("B")
     wait_until_changed(page, before)
     wait_for_gauge(page, sigma_percent(Case(roughness="B")))

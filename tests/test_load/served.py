@@ -1,0 +1,175 @@
+"""A served dashboard and light sessions of it, through Bokeh's client API instead of a browser.
+
+A browser costs a core of its own; these sessions cost little, so that the server's latency is
+what gets measured. Shared by the load test and ``benchmarks/bench_server.py``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import socket
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import panel.models
+from bokeh.client import pull_session
+from bokeh.document.events import MessageSentEvent
+from bokeh.events import DocumentReady
+from bokeh.models import Button, ColumnDataSource, Slider
+from tornado.ioloop import IOLoop
+
+from core import error_measures
+
+ROOT = Path(__file__).resolve().parents[2]
+EXTRA: list[str] = []
+
+for _module in pkgutil.iter_modules(panel.models.__path__):  # the client must know Panel's model classes
+    try:
+        importlib.import_module(f"panel.models.{_module.name}")
+    except ImportError:
+        pass
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+class Server:
+    """`panel serve dashboard/app.py` on a free port, its log in a file, sessions released a second after closing."""
+
+    def __init__(self, log_path: Path):
+        self.port = free_port()
+        self.url = f"http://127.0.0.1:{self.port}/app"
+        self._log = log_path.open("w")
+        self.log_path = log_path
+        command = [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--port", str(self.port),
+                   "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{self.port}", "--liveness",
+                   "--unused-session-lifetime", "1000", "--check-unused-sessions", "500", *EXTRA]  # fmt: skip
+        self.process = subprocess.Popen(command, cwd=ROOT, stdout=self._log, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{self.port}/liveness", timeout=2):
+                    break
+            except OSError:
+                if self.process.poll() is not None or time.monotonic() > deadline:
+                    self.stop()
+                    raise RuntimeError("panel serve did not start:\n" + log_path.read_text()) from None
+                time.sleep(0.2)
+
+    def rss_megabytes(self) -> float:
+        """The server process's resident memory (MB), workers not included."""
+        for line in Path(f"/proc/{self.process.pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+        raise RuntimeError("no VmRSS")
+
+    def workers(self) -> list[int]:
+        """PIDs of the server's worker processes."""
+        children = Path(f"/proc/{self.process.pid}/task/{self.process.pid}/children")
+        return [int(pid) for pid in children.read_text().split()] if children.exists() else []
+
+    def log(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text()
+
+    def stop(self) -> None:
+        self.process.terminate()
+        try:
+            self.process.wait(15)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait(5)
+        self._log.close()
+
+
+class Session:
+    """One visitor's session: set a slider as the browser would, and wait for the σ_ε gauge to change.
+
+    The client's loop runs on its own thread and applies the server's patches as they arrive (a
+    round trip from this thread would drop them: Bokeh's client discards other messages while it
+    waits for a reply). Changes are handed to that loop.
+    """
+
+    def __init__(self, url: str):
+        self._loop = IOLoop()
+        self.session = pull_session(url=url, io_loop=self._loop)
+        models = list(self.session.document.models)
+        self.sliders = {model.title: model for model in models if isinstance(model, Slider)}
+        self.buttons = {model.label: model for model in models if isinstance(model, Button)}
+        self.gauge = next(model for model in models if type(model).__name__ == "ECharts")
+        self.deflection = next(model for model in models if isinstance(model, ColumnDataSource)
+                               and "y_coupled" in model.data)  # fmt: skip
+        self.redraws = 0  # counted on the client loop's thread as the server's patches arrive
+        self.deflection.on_change("data", self._redrawn)
+        _no_delay(self.session)
+        # Bokeh's ClientSession has no public "run until closed"; its private one is checked here, so that a
+        # change in Bokeh fails this loudly rather than hanging.
+        run = getattr(self.session, "_loop_until_closed", None)
+        if run is None:
+            raise RuntimeError("ClientSession._loop_until_closed is gone: update tests/test_load/served.py")
+        self._thread = threading.Thread(target=run, name="bokeh-client", daemon=True)
+        self._thread.start()
+        # As BokehJS does once the page is up: until then Panel holds the session's changes back.
+        document = self.session.document
+        self._loop.add_callback(lambda: document.callbacks.trigger_on_change(
+            MessageSentEvent(document, "bokeh_event", DocumentReady())))
+        self.opened = self._until(lambda: len(self.deflection.data["x"]) > 0, 60, "the first case was not drawn")
+
+    def _until(self, condition, timeout: float, failure: str) -> float:
+        """Seconds until ``condition()`` holds (it is read as the client's loop applies patches)."""
+        started = time.perf_counter()
+        while not condition():
+            if time.perf_counter() - started > timeout:
+                raise TimeoutError(f"{failure} within {timeout:g} s")
+            time.sleep(0.001)
+        return time.perf_counter() - started
+
+    def _redrawn(self, attr, old, new) -> None:
+        self.redraws += 1
+
+    def slider(self, prefix: str) -> Slider:
+        return next(model for title, model in self.sliders.items() if title.startswith(prefix))
+
+    def plotted_sigma(self) -> float:
+        """σ_ε of the deflections this session's plot shows (one source, so one consistent case)."""
+        data = self.deflection.data
+        error = np.asarray(data["y_coupled"]) - np.asarray(data["y_initial"])
+        return error_measures(np.asarray(data["x"]), error)[1]
+
+    def gauge_value(self) -> float:
+        return self.gauge.data["series"][0]["data"][0]["value"]
+
+    def set(self, prefix: str, value: float, timeout: float = 60.0) -> float:
+        """Move the slider titled ``prefix…`` to ``value``; return the seconds until the plot was redrawn."""
+        slider = self.slider(prefix)
+        before = self.redraws  # the server redraws the plot and the gauge in one message
+
+        def move():  # what BokehJS sends for a released slider: the value, then the throttled value
+            slider.value = value
+            slider.set_from_json("value_throttled", value)  # read-only in Python, where BokehJS sets it
+
+        self._loop.add_callback(move)
+        return self._until(lambda: self.redraws > before, timeout, f"the plot was not redrawn after {prefix} = {value}")
+
+    def close(self) -> None:
+        self._loop.add_callback(self.session.close)
+        self._thread.join(10)
+
+
+def _no_delay(session) -> None:
+    """Send each message at once, as a browser does: Bokeh writes a message as several websocket frames, and
+    without TCP_NODELAY all but the first wait ~40 ms for the server's delayed ACK."""
+    try:
+        stream = session._connection._socket._socket.protocol.stream
+    except AttributeError as error:
+        raise RuntimeError(f"Bokeh's client internals changed ({error}): update tests/test_load/served.py") from None
+    stream.set_nodelay(True)
