@@ -42,15 +42,26 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
+class ServedApp(str):
+    """The app's URL, with the server's log beside it."""
+
+    log_path: Path
+
+    def log(self) -> str:
+        return self.log_path.read_text()
+
+
 @pytest.fixture(scope="session")
-def served_app():
-    """`panel serve dashboard/app.py` on a free local port; yields the app's URL."""
+def served_app(tmp_path_factory):
+    """`panel serve dashboard/app.py` on a free local port; yields the app's URL (its log at ``.log()``)."""
     port = _free_port()
+    log_path = tmp_path_factory.mktemp("server") / "server.log"
+    log = log_path.open("w")
     command = [
         sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--port", str(port),
         "--address", "127.0.0.1", "--liveness", "--allow-websocket-origin", f"127.0.0.1:{port}",
     ]  # fmt: skip
-    server = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    server = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 60
     while True:
         try:
@@ -61,14 +72,17 @@ def served_app():
             pass
         if server.poll() is not None or time.monotonic() > deadline:
             server.kill()
-            pytest.fail("panel serve did not start:\n" + (server.stdout.read() if server.stdout else ""))
+            pytest.fail("panel serve did not start:\n" + log_path.read_text())
         time.sleep(0.25)
-    yield f"http://127.0.0.1:{port}/app"
+    url = ServedApp(f"http://127.0.0.1:{port}/app")
+    url.log_path = log_path
+    yield url
     server.terminate()
     try:
         server.wait(10)
     except subprocess.TimeoutExpired:
         server.kill()
+    log.close()
 
 
 @pytest.fixture
