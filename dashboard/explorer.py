@@ -9,6 +9,8 @@ the session's own thread when a worker process has it. Every message shown is es
 from __future__ import annotations
 
 import asyncio
+import ctypes
+import gc
 import io
 import math
 from contextlib import contextmanager
@@ -211,6 +213,7 @@ class Explorer(pn.viewable.Viewer):
         self._solver.closed = True
         for study in (self._family_study, self._map_study, self._roughness_study):
             study.cancel()
+        release_memory()
 
     @property
     def pool(self):
@@ -669,6 +672,16 @@ class Explorer(pn.viewable.Viewer):
 
     def __panel__(self):
         return pn.Row(pn.Column(self._inputs(), width=380), self._main(), sizing_mode="stretch_width")
+
+
+def release_memory() -> None:
+    """Collect what closed sessions left, and hand freed heap back to the system (glibc keeps it otherwise),
+    so that the server's memory follows its sessions down as well as up."""
+    gc.collect()
+    try:
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):  # not glibc: the memory is still reused, only not returned
+        pass
 
 
 def _linkable_bridge(kind: str) -> None:

@@ -134,3 +134,12 @@ def test_the_cache_is_bounded_in_bytes():
         cache.put(alpha, result, 30_000)
     assert cache.bytes <= 100_000 and len(cache) == 3
     assert cache.get(0.1) is None and cache.get(0.2) is not None
+
+
+def test_a_study_beyond_the_cap_is_refused_at_once_without_building_its_grid():
+    app = Explorer()
+    family = app._family_study
+    family.param.update(x_values="0.25:2.0:50000", family_values="0.05,0.1,0.15,0.2")  # 200 000 cases
+    family.run(blocking=True)
+    assert "200,000 cases" in family.message and "at most 100,000" in family.message
+    assert family.outcome is None and not family.running

@@ -96,7 +96,8 @@ class Session:
 
     The client's loop runs on its own thread and applies the server's patches as they arrive (a
     round trip from this thread would drop them: Bokeh's client discards other messages while it
-    waits for a reply). Changes are handed to that loop.
+    waits for a reply). Changes are handed to that loop. Bokeh's client handles messages
+    recursively, so one session lasts a few hundred messages (about 40 updates): open another.
     """
 
     def __init__(self, url: str):
