@@ -321,20 +321,16 @@ def _serve(args) -> int:
     """Run `panel serve` on the dashboard; core itself imports nothing of Panel."""
     if not 1 <= args.port <= 65535:
         raise ValueError(f"port = {args.port} is out of range; expected an integer from 1 to 65535")
-    spec = importlib.util.find_spec("dashboard")
-    if spec is None or spec.origin is None:
+    if importlib.util.find_spec("dashboard") is None:
         raise ValueError("the dashboard package is not installed; run: pip install -e .")
-    app = Path(spec.origin).with_name("app.py")
+    from dashboard.serving import serve_command  # Panel is needed here only
+
     origins = serve_origins(args.address, args.port, args.allow_websocket_origin)
-    command = [sys.executable, "-m", "panel", "serve", str(app), "--port", str(args.port), "--address", args.address]
-    for origin in origins:
-        command += ["--allow-websocket-origin", origin]
-    if args.show:
-        command.append("--show")
+    command, environment = serve_command(args.address, args.port, origins, show=args.show)
     addresses = "  ".join(f"http://{origin}/app" for origin in origins if not origin.startswith("localhost:"))
     print(f"VBI Explorer dashboard: {addresses}  (Ctrl+C to stop)", flush=True)
     # Become the server rather than its parent, so that stopping `vbi serve` stops the server.
-    os.execv(sys.executable, command)
+    os.execve(sys.executable, command, environment)
 
 
 class OutputError(Exception):

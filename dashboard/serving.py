@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import sys
+from pathlib import Path
+
 
 def send_without_delay() -> None:
     """Turn off Nagle's algorithm on the server's websockets.
@@ -23,3 +27,30 @@ def send_without_delay() -> None:
 
     WSHandler.open = open_without_delay
     WSHandler._sends_without_delay = True
+
+
+OFFLINE_ROOT = "panel-offline"
+
+
+def serve_command(address: str, port: int, origins: list[str], *, show: bool = False,
+                  session_lifetime_ms: int | None = None) -> tuple[list[str], dict[str, str]]:
+    """The ``panel serve`` command line for the dashboard, and the environment it needs.
+
+    Panel links some stylesheets to its CDN: those of components built after the page loaded (a
+    study's plot, a loading spinner) and of sessions whose page was not rendered by the server.
+    ``PANEL_CDN_ROOT``, Panel's setting for air-gapped machines, points that CDN at this server, which
+    serves Panel's own files there, so that a lecture hall without internet loses nothing.
+    """
+    from panel.io.resources import DIST_DIR, JS_VERSION
+
+    app = Path(__file__).with_name("app.py")
+    command = [sys.executable, "-m", "panel", "serve", str(app), "--port", str(port), "--address", address,
+               "--static-dirs", f"{OFFLINE_ROOT}/{JS_VERSION}/dist={DIST_DIR}"]  # fmt: skip
+    for origin in origins:
+        command += ["--allow-websocket-origin", origin]
+    if session_lifetime_ms is not None:
+        command += ["--unused-session-lifetime", str(session_lifetime_ms),
+                    "--check-unused-sessions", str(max(session_lifetime_ms // 2, 100))]  # fmt: skip
+    if show:
+        command.append("--show")
+    return command, {**os.environ, "PANEL_CDN_ROOT": f"/{OFFLINE_ROOT}/"}

@@ -10,7 +10,6 @@ import importlib
 import pkgutil
 import socket
 import subprocess
-import sys
 import threading
 import time
 import urllib.request
@@ -25,9 +24,9 @@ from bokeh.models import Button, ColumnDataSource, Slider
 from tornado.ioloop import IOLoop
 
 from core import error_measures
+from dashboard.serving import serve_command
 
 ROOT = Path(__file__).resolve().parents[2]
-EXTRA: list[str] = []
 
 for _module in pkgutil.iter_modules(panel.models.__path__):  # the client must know Panel's model classes
     try:
@@ -50,10 +49,10 @@ class Server:
         self.url = f"http://127.0.0.1:{self.port}/app"
         self._log = log_path.open("w")
         self.log_path = log_path
-        command = [sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--port", str(self.port),
-                   "--address", "127.0.0.1", "--allow-websocket-origin", f"127.0.0.1:{self.port}", "--liveness",
-                   "--unused-session-lifetime", "1000", "--check-unused-sessions", "500", *EXTRA]  # fmt: skip
-        self.process = subprocess.Popen(command, cwd=ROOT, stdout=self._log, stderr=subprocess.STDOUT)
+        command, environment = serve_command("127.0.0.1", self.port, [f"127.0.0.1:{self.port}"],
+                                             session_lifetime_ms=1000)  # fmt: skip
+        self.process = subprocess.Popen([*command, "--liveness"], cwd=ROOT, stdout=self._log, stderr=subprocess.STDOUT,
+                                        env=environment)  # fmt: skip
         deadline = time.monotonic() + 60
         while True:
             try:

@@ -3,12 +3,13 @@
 import os
 import socket
 import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
 
 import pytest
+
+from dashboard.serving import serve_command
 
 ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = "/usr/bin/chromium"
@@ -57,11 +58,9 @@ def served_app(tmp_path_factory):
     port = _free_port()
     log_path = tmp_path_factory.mktemp("server") / "server.log"
     log = log_path.open("w")
-    command = [
-        sys.executable, "-m", "panel", "serve", str(ROOT / "dashboard" / "app.py"), "--port", str(port),
-        "--address", "127.0.0.1", "--liveness", "--allow-websocket-origin", f"127.0.0.1:{port}",
-    ]  # fmt: skip
-    server = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, text=True)
+    command, environment = serve_command("127.0.0.1", port, [f"127.0.0.1:{port}"])  # as `vbi serve` runs it
+    server = subprocess.Popen([*command, "--liveness"], cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, text=True,
+                              env=environment)  # fmt: skip
     deadline = time.monotonic() + 60
     while True:
         try:
