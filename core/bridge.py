@@ -22,6 +22,7 @@ from scipy import linalg
 from scipy.interpolate import CubicSpline
 
 from .convolution import FilterBank, exponential_kernels
+from .statics import BeamStatics
 from .validation import check_integer, check_number
 
 ShapeFunction = Callable[[np.ndarray], np.ndarray]
@@ -50,6 +51,10 @@ class ModalBridge:
         Where responses are measured by default (m): midspan of the longest span.
     supports : tuple of float
         Positions of the supports (m), for drawing; empty when unknown.
+    statics : BeamStatics or None
+        The beam's exact static influence lines (:mod:`core.statics`), for moments, shears and
+        reactions by mode acceleration (:mod:`core.effects`); None for modes from a table, which
+        carry no stiffness model.
     """
 
     span: float
@@ -61,6 +66,7 @@ class ModalBridge:
     name: str = "modal bridge"
     response_point: float | None = None
     supports: tuple[float, ...] = ()
+    statics: BeamStatics | None = None
 
     def __post_init__(self):
         check_number("span", self.span, 0, low_open=True)
@@ -130,6 +136,7 @@ class ModalBridge:
             slope=shapes.derivative(),
             name=f"simply supported, L = {span:g} m, {modes} modes",
             supports=(0.0, span),
+            statics=BeamStatics((0.0, span), mass_per_length * omega_1**2 * span**4 / np.pi**4, mass_per_length),
         )
 
     @classmethod
@@ -165,6 +172,8 @@ class ModalBridge:
         nodes, frequencies, nodal, masses = (array.copy() for array in _unit_continuous_modes(shares, modes))
         nodes, masses = nodes * total, masses * mass_per_length * total
         nodal = nodal * np.array([1.0, 1.0 / total])
+        # EI = 1 on the unit beam; ω scales as √(EI / (m L⁴))
+        rigidity = mass_per_length * total**4 * (omega_1 / frequencies[0]) ** 2
         frequencies *= omega_1 / frequencies[0]
         shape = _HermiteShapes(nodes, nodal)
         slope = shape.derivative()
@@ -182,6 +191,7 @@ class ModalBridge:
             name=name if count > 1 else f"simply supported, L = {spans[0]:g} m, {modes} modes",
             response_point=float(supports[longest] + spans[longest] / 2),
             supports=tuple(float(s) for s in supports),
+            statics=BeamStatics(tuple(float(s) for s in supports), rigidity, mass_per_length),
         )
 
     @classmethod

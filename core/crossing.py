@@ -281,10 +281,18 @@ class Grid:
 
     def modal_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Modal coordinates q_n and their rates (B, modes, n) under wheel ``loads`` (B, W, n) in N."""
+        return self.modal_states(loads)[1:]
+
+    def modal_states(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``."""
         forces = np.einsum("bmwk,bwk->bmk", self.shapes, loads) / self.modal_masses[:, :, None]
         states = self._modal_filter(forces)
         modes = forces.shape[1]
-        return states[:, :modes], states[:, modes:]
+        return forces, states[:, :modes], states[:, modes:]
+
+    def at_point(self, q: np.ndarray) -> np.ndarray:
+        """Deflection (B, n) at the response point from modal coordinates ``q`` (B, modes, n)."""
+        return np.einsum("bm,bmk->bk", self.point_shape, q)
 
     def bridge_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Deflection under the wheels, its rate, and at the response point, for ``loads`` (B, W, n) in N.
@@ -294,7 +302,7 @@ class Grid:
         q, q_rate = self.modal_response(loads)
         under = np.einsum("bmwk,bmk->bwk", self.shapes, q)
         under_rate = np.einsum("bmwk,bmk->bwk", self.shape_rates, q) + np.einsum("bmwk,bmk->bwk", self.shapes, q_rate)
-        return under, under_rate, np.einsum("bm,bmk->bk", self.point_shape, q)
+        return under, under_rate, self.at_point(q)
 
     def loads_on(self, deflection: np.ndarray, deflection_rate: np.ndarray) -> np.ndarray:
         """Wheel loads (N) when the surface under each tyre is lowered by ``deflection`` (m).

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .crossing import Crossing
+from .effects import HISTORIES
 from .guideline import THRESHOLD, Guideline
 from .plausibility import case_warnings
 
@@ -58,6 +59,7 @@ class Result:
     route : str, what produced the coupled response: "average" (the paper's iteration), "anderson"
         (its accelerated form) or "monolithic" (the direct solve); with the default update a failed
         average falls back, and ``message`` tells the story
+    effects : tuple of EffectHistory, the design effects asked for (:mod:`core.effects`), in SI units
     """
 
     crossing: Crossing
@@ -79,6 +81,7 @@ class Result:
     tol: float | None
     guideline: Guideline | None
     route: str = "average"
+    effects: tuple = ()
 
     @property
     def tau(self) -> np.ndarray:
@@ -164,7 +167,29 @@ class Result:
             suffix = "" if wheels == 1 else f"_{wheel + 1}"
             columns[f"P_initial{suffix}"] = self.load_initial[wheel]
             columns[f"P_coupled{suffix}"] = self.load_coupled[wheel]
+        for history in self.effects:
+            for name in HISTORIES:
+                columns[f"{history.effect.label}_{name}"] = getattr(history, name)
         return columns
+
+    def effect(self, label: str):
+        """The :class:`core.effects.EffectHistory` asked for as ``label`` (e.g. "moment@20")."""
+        for history in self.effects:
+            if history.effect.label == label:
+                return history
+        asked = ", ".join(history.effect.label for history in self.effects) or "none"
+        raise KeyError(f"effect {label!r} was not computed; computed: {asked}")
+
+    def wheel_loads(self) -> list[dict]:
+        """Per axle: the static load and the peak coupled and initial loads over the crossing (kN), and their
+        ratios to the static load."""
+        rows = []
+        for axle, static in enumerate(self.crossing.vehicle.static_loads):
+            coupled, initial = float(np.max(self.load_coupled[axle])), float(np.max(self.load_initial[axle]))
+            rows.append({"axle": axle + 1, "static_kN": static / 1e3, "peak_coupled_kN": coupled / 1e3,
+                         "peak_initial_kN": initial / 1e3, "ratio_coupled": coupled / static,
+                         "ratio_initial": initial / static})  # fmt: skip
+        return rows
 
     def summary(self) -> dict:
         """Scalars describing the result, ready for JSON."""
@@ -197,6 +222,8 @@ class Result:
                 "agrees": self.guideline_agrees,
             },
             "warnings": list(self.warnings),
+            "wheel_loads": self.wheel_loads(),
+            "effects": [history.summary() for history in self.effects],
             "samples": len(self.t),
             "model": {
                 "vehicle": self.crossing.vehicle.name,

@@ -8,6 +8,7 @@ from . import budget
 from .case import Case
 from .coupling import UPDATES, couple, solve_monolithic
 from .crossing import Crossing, Grid
+from .effects import EffectHistory, SectionEffect, parse_effects
 from .guideline import guideline
 from .results import Result
 from .validation import check_choice, check_integer, check_number
@@ -27,6 +28,7 @@ def simulate(
     update: str = "auto",
     time_step: float | None = None,
     memory_budget: int | None = None,
+    effects=(),
 ) -> Result:
     """Simulate a non-dimensional :class:`Case` (default: the paper's Fig. 4 case).
 
@@ -44,12 +46,17 @@ def simulate(
         fastest mode (see :meth:`Crossing.default_time_step`)
     memory_budget : int, bytes (default ``core.budget.MEMORY_BUDGET``, 1 GB); a case whose estimated
         peak memory exceeds it is refused before it is solved (see :mod:`core.budget`)
+    effects : sequence of str or :class:`core.effects.Effect`, optional; design effects to compute,
+        each ``KIND@X`` with KIND one of deflection, moment, shear, acceleration, reaction and X the
+        section in m from the entry (a support, for a reaction), e.g. ``("moment@20", "reaction@0")``.
+        ``Result.effects`` then holds each one's coupled, initial-load, constant-force and
+        quasi-static histories, peaks and DAFs (:class:`core.effects.EffectHistory`).
     """
     case = Case() if case is None else case
     if not isinstance(case, Case):
         raise ValueError(f"case = {case!r} is not a Case")
     result = simulate_crossing(case.crossing(), method, tol, max_iterations=max_iterations, update=update,
-                               time_step=time_step, memory_budget=memory_budget)  # fmt: skip
+                               time_step=time_step, memory_budget=memory_budget, effects=effects)  # fmt: skip
     verdict = guideline(case.alpha, case.gamma, case.kappa, case.zeta_v, case.zeta_b, case.bump, case.beyond_paper)
     return Result(**{**result.__dict__, "case": case, "guideline": verdict})
 
@@ -63,13 +70,14 @@ def simulate_crossing(
     update: str = "auto",
     time_step: float | None = None,
     memory_budget: int | None = None,
+    effects=(),
 ) -> Result:
     """Simulate any :class:`Crossing` of a modal bridge by a lumped vehicle.
 
     Parameters are as for :func:`simulate`.
     """
     return simulate_crossings([crossing], method, tol, max_iterations=max_iterations, update=update,
-                              time_step=time_step, memory_budget=memory_budget)[0]  # fmt: skip
+                              time_step=time_step, memory_budget=memory_budget, effects=effects)[0]  # fmt: skip
 
 
 def simulate_crossings(
@@ -81,6 +89,7 @@ def simulate_crossings(
     update: str = "auto",
     time_step: float | None = None,
     memory_budget: int | None = None,
+    effects=(),
 ) -> list[Result]:
     """Simulate crossings that share :meth:`Crossing.batch_key` together, as one batch.
 
@@ -91,21 +100,34 @@ def simulate_crossings(
     check_choice("update", update, UPDATES)
     tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
+    effects = parse_effects(effects)
+    sections = [[SectionEffect(crossing.bridge, effect) for effect in effects] for crossing in crossings]
     for crossing in crossings:
         budget.check(budget.cost(crossing, method, update, time_step), memory_budget)
     grid = Grid.of(crossings, time_step)
 
     static_loads = np.broadcast_to(grid.road_loads.static_loads[:, :, None], grid.initial_loads.shape)
-    _, _, y_constant_force = grid.bridge_response(static_loads)
-    _, _, y_initial = grid.bridge_response(grid.initial_loads)
+    states = {"constant_force": grid.modal_states(static_loads), "initial": grid.modal_states(grid.initial_loads)}
+    y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     if method == "iterative":
         solutions = couple(grid, tol, max_iterations, update)
     else:
         solutions = solve_monolithic(grid)
+    loads = {"constant_force": static_loads, "initial": grid.initial_loads}
+    if effects:
+        loads["coupled"] = np.stack([solution.loads for solution in solutions])
+        states["coupled"] = grid.modal_states(loads["coupled"])
     on = slice(grid.entry, None)  # from the entry: the approach only brings the vehicle's motion to it
     results = []
     for i, (crossing, coupled) in enumerate(zip(grid.crossings, solutions, strict=True)):
         y_static = crossing.static_deflection
+        histories = []
+        for section in sections[i]:
+            positions = grid.positions[i]
+            each = {name: section.history(positions, loads[name][i], *(part[i] for part in states[name]))[on]
+                    for name in ("coupled", "initial", "constant_force")}  # fmt: skip
+            each["quasi_static"] = section.quasi_static(positions, crossing.vehicle.static_loads)[on]
+            histories.append(EffectHistory(section.effect, method=section.method, **each))
         results.append(Result(
             crossing=crossing,
             case=None,
@@ -126,5 +148,6 @@ def simulate_crossings(
             tol=tol if method == "iterative" else None,
             guideline=None,
             route=coupled.route,
+            effects=tuple(histories),
         ))  # fmt: skip
     return results

@@ -4,27 +4,32 @@ import numpy as np
 
 
 def moving_force_midspan(t, force, speed, span, mass_per_length, omega_1, zeta, modes):
-    """Midspan deflection (m) of a damped simply-supported beam under a constant moving force.
+    """Midspan deflection (m) of a damped simply-supported beam under a constant moving force."""
+    n = np.arange(1, modes + 1)
+    return np.sin(n * np.pi / 2) @ moving_force_modes(t, force, speed, span, mass_per_length, omega_1, zeta, n)
+
+
+def moving_force_modes(t, force, speed, span, mass_per_length, omega_1, zeta, n):
+    """Modal coordinates q_n(t) (len(n), len(t)) of a damped simply-supported beam, φ_n = sin(nπx/L),
+    under a constant force moving from x = 0 at t = 0 (valid while it is on the span).
 
     Frýba, Vibration of Solids and Structures under Moving Loads (1972), ch. 1: each
     mode q_n obeys q̈ + 2ζω_n q̇ + ω_n² q = (2F/mL) sin(Ω_n t), Ω_n = nπV/L, from rest.
     """
-    t = np.asarray(t, dtype=float)
-    deflection = np.zeros_like(t)
-    for n in range(1, modes + 1):
-        omega = n**2 * omega_1
-        forcing = n * np.pi * speed / span
-        omega_d = omega * np.sqrt(1 - zeta**2)
-        amplitude = 2 * force / (mass_per_length * span)
-        detuning = omega**2 - forcing**2
-        denominator = detuning**2 + (2 * zeta * omega * forcing) ** 2
-        steady = detuning * np.sin(forcing * t) - 2 * zeta * omega * forcing * np.cos(forcing * t)
-        transient = np.exp(-zeta * omega * t) * (
-            2 * zeta * omega * forcing * np.cos(omega_d * t)
-            + forcing / omega_d * (2 * zeta**2 * omega**2 - detuning) * np.sin(omega_d * t)
-        )
-        deflection += np.sin(n * np.pi / 2) * amplitude / denominator * (steady + transient)
-    return deflection
+    t = np.asarray(t, dtype=float)[None, :]
+    n = np.asarray(n, dtype=float)[:, None]
+    omega = n**2 * omega_1
+    forcing = n * np.pi * speed / span
+    omega_d = omega * np.sqrt(1 - zeta**2)
+    amplitude = 2 * force / (mass_per_length * span)
+    detuning = omega**2 - forcing**2
+    denominator = detuning**2 + (2 * zeta * omega * forcing) ** 2
+    steady = detuning * np.sin(forcing * t) - 2 * zeta * omega * forcing * np.cos(forcing * t)
+    transient = np.exp(-zeta * omega * t) * (
+        2 * zeta * omega * forcing * np.cos(omega_d * t)
+        + forcing / omega_d * (2 * zeta**2 * omega**2 - detuning) * np.sin(omega_d * t)
+    )
+    return amplitude / denominator * (steady + transient)
 
 
 def static_midspan_modal(position, force, span, mass_per_length, omega_1, modes):

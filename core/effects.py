@@ -1,0 +1,226 @@
+"""Design effects at a section: deflection, bending moment, shear, acceleration and support reactions.
+
+Moment and shear converge slowly in a plain modal sum (as 1/n² and 1/n), so a bridge with a
+stiffness model (:class:`core.statics.BeamStatics`: simply supported and continuous beams) uses
+the mode-acceleration method: the exact static effect of the instantaneous wheel loads, plus each
+mode's dynamic part,
+
+    E(x, t) = Σ_l I_E(x, x_l(t)) P_l(t) + Σ_n e_n(x) (q_n(t) − g_n(t) / ω_n²),
+
+where I_E is the static influence line, g_n the modal force and e_n(x) the effect of mode n's
+shape: the static effect of its inertia loading m ω_n² φ_n, e_n = ω_n² ∫ I_E(x, a) m φ_n(a) da
+(for sine modes, e.g., EI k_n² sin(k_n x) for the moment). As modes are added, Σ e_n g_n / ω_n²
+tends to the static term, and E to the plain modal sum Σ e_n q_n.
+
+Acceleration is the modal sum Σ φ_n(x) q̈_n, q̈_n = g_n − 2ζ_n ω_n q̇_n − ω_n² q_n; its quasi-static
+limit is zero and it has no DAF. A bridge from a modes file has no stiffness model: its deflection
+and acceleration are modal sums, and moment, shear and reaction need a beam.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+KINDS = ("deflection", "moment", "shear", "acceleration", "reaction")
+UNITS = {"deflection": "m", "moment": "N·m", "shear": "N", "acceleration": "m/s²", "reaction": "N"}
+SIGNS = {
+    "deflection": "downward positive",
+    "moment": "sagging positive",
+    "shear": "V = dM/dx",
+    "acceleration": "downward positive",
+    "reaction": "upward positive",
+}
+HISTORIES = ("coupled", "initial", "constant_force", "quasi_static")
+MAX_EFFECTS = 20
+_PIECES = 400  # quadrature cells along the deck for the modes' effects, 6 Gauss points each
+
+
+@dataclass(frozen=True)
+class Effect:
+    """One effect at one section.
+
+    Attributes
+    ----------
+    kind : str, one of :data:`KINDS`
+    x : float, the section (m from the bridge entry); for a reaction, the support's position
+    label : str, as written, e.g. "moment@20" (the CSV columns' and JSON's name)
+    """
+
+    kind: str
+    x: float
+    label: str
+
+    @classmethod
+    def parse(cls, text) -> Effect:
+        """An effect from ``KIND@X``, e.g. ``moment@20`` (X in metres from the bridge entry)."""
+        if isinstance(text, Effect):
+            return text
+        written = str(text).strip()
+        kind, at, place = written.partition("@")
+        kind = kind.strip().lower()
+        if not at or kind not in KINDS:
+            raise ValueError(
+                f"effect = {written!r} is not KIND@X; KIND is one of {', '.join(KINDS)} and X the section in m, "
+                "e.g. moment@20"
+            )
+        try:
+            x = float(place)
+        except ValueError:
+            raise ValueError(f"effect = {written!r}: X = {place.strip()!r} is not a number of metres") from None
+        if not math.isfinite(x):
+            raise ValueError(f"effect = {written!r}: X must be finite")
+        return cls(kind, x, written)
+
+    @property
+    def unit(self) -> str:
+        return UNITS[self.kind]
+
+    def check(self, bridge) -> None:
+        """ValueError, naming the effect, when ``bridge`` cannot give it."""
+        if not 0 <= self.x <= bridge.span:
+            raise ValueError(f"effect {self.label}: x = {self.x:g} m is off the deck; the deck runs from 0 to "
+                             f"{bridge.span:g} m")  # fmt: skip
+        statics = bridge.statics
+        if statics is None and self.kind in ("moment", "shear", "reaction"):
+            raise ValueError(
+                f"effect {self.label}: the bridge ({bridge.name}) comes from a modes file and has no stiffness "
+                f"model, so its {self.kind} cannot be computed; deflection and acceleration can"
+            )
+        if self.kind == "reaction":
+            supports = statics.supports
+            if statics.support_index(self.x) is None:
+                listed = ", ".join(f"{s:g}" for s in supports)
+                raise ValueError(f"effect {self.label}: x = {self.x:g} m is not a support; the supports are at "
+                                 f"{listed} m")  # fmt: skip
+
+
+def parse_effects(effects) -> tuple[Effect, ...]:
+    """Effects from strings ``KIND@X`` (or :class:`Effect`), at most MAX_EFFECTS, without repeats."""
+    if effects is None:
+        return ()
+    if isinstance(effects, (str, Effect)):
+        effects = [effects]
+    parsed = tuple(Effect.parse(effect) for effect in effects)
+    if len(parsed) > MAX_EFFECTS:
+        raise ValueError(f"{len(parsed)} effects were asked for; at most {MAX_EFFECTS} are allowed")
+    labels = [effect.label for effect in parsed]
+    repeated = sorted({label for label in labels if labels.count(label) > 1})
+    if repeated:
+        raise ValueError(f"effect {repeated[0]} is asked for twice")
+    return parsed
+
+
+@dataclass(frozen=True, eq=False)
+class EffectHistory:
+    """An effect's four histories over the crossing (SI units, on the result's time samples).
+
+    Attributes
+    ----------
+    effect : Effect
+    coupled : ndarray (n,), with the interacting vehicle
+    initial : ndarray (n,), under the initial wheel loads P⁽⁰⁾ (the vehicle on the undeflected road)
+    constant_force : ndarray (n,), under constant moving forces (the static loads)
+    quasi_static : ndarray (n,), the static effect of the static loads where they stand (α → 0)
+    method : str, how it was computed: mode acceleration, or a modal sum of how many modes
+    """
+
+    effect: Effect
+    coupled: np.ndarray
+    initial: np.ndarray
+    constant_force: np.ndarray
+    quasi_static: np.ndarray
+    method: str
+
+    def peak(self, history: str) -> float:
+        """max |history| over the crossing."""
+        return float(np.max(np.abs(getattr(self, history))))
+
+    def daf(self, history: str = "coupled") -> float | None:
+        """Dynamic amplification factor: max |history| / max |quasi-static|; None where there is no static
+        effect (acceleration, or a section no static load reaches)."""
+        static = self.peak("quasi_static")
+        if self.effect.kind == "acceleration" or not static > 0:
+            return None
+        return self.peak(history) / static
+
+    def summary(self) -> dict:
+        effect = self.effect
+        values = {"kind": effect.kind, "x_m": effect.x, "label": effect.label, "unit": effect.unit,
+                  "sign": SIGNS[effect.kind], "method": self.method}  # fmt: skip
+        values.update({f"peak_{name}": self.peak(name) for name in HISTORIES})
+        values.update({f"daf_{name}": self.daf(name) for name in ("coupled", "initial", "constant_force")})
+        return values
+
+
+def modal_weights(bridge, effect: Effect) -> np.ndarray:
+    """e_n(x): the effect of each mode's shape at the section (per unit modal coordinate)."""
+    statics = bridge.statics
+    if statics is None or effect.kind == "acceleration":
+        return bridge.shape(np.array([effect.x]))[:, 0]
+    points, weights = _quadrature(statics.supports, effect.x)
+    influence = statics.influence(effect.kind, effect.x, points)
+    inertia = statics.mass_per_length * bridge.frequencies**2
+    return inertia * (bridge.shape(points) @ (weights * influence))
+
+
+def _quadrature(supports, x: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre points and weights over the deck, with cell edges at the supports and at x
+    (where the influence lines have kinks or jumps)."""
+    length = supports[-1]
+    edges = np.unique(np.concatenate([supports, [x]]))
+    nodes, weights = np.polynomial.legendre.leggauss(6)
+    points, all_weights = [], []
+    for start, stop in zip(edges[:-1], edges[1:], strict=True):
+        cells = max(1, int(np.ceil(_PIECES * (stop - start) / length)))
+        bounds = np.linspace(start, stop, cells + 1)
+        half = np.diff(bounds)[:, None] / 2
+        points.append(((bounds[:-1, None] + bounds[1:, None]) / 2 + half * nodes).ravel())
+        all_weights.append((half * weights).ravel())
+    return np.concatenate(points), np.concatenate(all_weights)
+
+
+class SectionEffect:
+    """One effect on one bridge, ready to evaluate histories (its modes' weights computed once)."""
+
+    def __init__(self, bridge, effect: Effect):
+        effect.check(bridge)
+        self.bridge, self.effect = bridge, effect
+        self.weights = modal_weights(bridge, effect)
+        self.by_mode_acceleration = effect.kind != "acceleration" and bridge.statics is not None
+
+    @property
+    def method(self) -> str:
+        modes = self.bridge.modes
+        counted = f"{modes} mode{'s' * (modes != 1)}"
+        if self.by_mode_acceleration:
+            return f"mode acceleration: exact static influence line + {counted}"
+        return f"modal sum of {counted}" + ("" if self.effect.kind == "acceleration" else ", no stiffness model")
+
+    def static(self, positions, loads) -> np.ndarray:
+        """Σ_l I_E(x, x_l) P_l: the static effect of ``loads`` (W, n) at ``positions`` (W, n)."""
+        influence = self.bridge.statics.influence(self.effect.kind, self.effect.x, positions)
+        return np.sum(influence * loads, axis=0)
+
+    def history(self, positions, loads, forces, q, q_rate) -> np.ndarray:
+        """The effect under wheel ``loads`` at ``positions`` (W, n), given the modal forces g_n,
+        coordinates q_n and rates q̇_n (modes, n) they produce."""
+        bridge, omega = self.bridge, self.bridge.frequencies[:, None]
+        if self.effect.kind == "acceleration":
+            return self.weights @ (forces - 2 * bridge.damping[:, None] * omega * q_rate - omega**2 * q)
+        if not self.by_mode_acceleration:
+            return self.weights @ q
+        return self.static(positions, loads) + self.weights @ (q - forces / omega**2)
+
+    def quasi_static(self, positions, static_loads) -> np.ndarray:
+        """The static effect of the static loads (W,) where they stand (α → 0): zero for acceleration."""
+        if self.effect.kind == "acceleration":
+            return np.zeros(positions.shape[-1])
+        loads = np.broadcast_to(np.asarray(static_loads, dtype=float)[:, None], positions.shape)
+        if not self.by_mode_acceleration:
+            bridge = self.bridge
+            flexibility = self.weights / (bridge.modal_masses * bridge.frequencies**2)
+            return np.einsum("n,nwk,wk->k", flexibility, bridge.shape(positions), loads)
+        return self.static(positions, loads)
