@@ -10,14 +10,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from concurrent.futures import Executor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .case import Case
 from .guideline import THRESHOLD
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL
-from .sweep import sweep
+from .effects import parse_effects
+from .sweep import daf_column, sweep
 from .validation import check_integer
 
 MAX_REALISATIONS = 10_000
@@ -34,6 +35,7 @@ class MonteCarlo:
     seeds, std_error, max_error, converged, iterations : ndarray, one per realisation done
     complete : bool, false when cancelled before every realisation was done
     requested : int, realisations asked for
+    dafs : dict, effect label (``KIND@X``) → the coupled DAF of each realisation, for the effects asked for
     """
 
     case: Case
@@ -44,6 +46,7 @@ class MonteCarlo:
     iterations: np.ndarray
     complete: bool
     requested: int
+    dafs: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.seeds)
@@ -60,6 +63,19 @@ class MonteCarlo:
         out["fraction_important"] = float(np.mean(self.std_error > THRESHOLD))
         return out
 
+    def daf_statistics(self) -> dict[str, dict[str, float]]:
+        """For each effect asked for: the mean and 5/50/95 % points of its coupled DAF over the realisations
+        (of those that have one)."""
+        out = {}
+        for label, values in self.dafs.items():
+            values = values[np.isfinite(values)]
+            if not len(values):
+                continue
+            row = {"mean": float(np.mean(values))}
+            row.update({f"p{q}": float(v) for q, v in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True)})
+            out[label] = row
+        return out
+
 
 def monte_carlo(
     case: Case,
@@ -71,10 +87,12 @@ def monte_carlo(
     cancelled: Callable[[], bool] | None = None,
     executor: Executor | None = None,
     pending: int | None = None,
+    effects=(),
 ) -> MonteCarlo:
     """Solve ``realisations`` seeded roughness realisations of ``case`` (its roughness must not be "none").
 
-    ``progress``, ``cancelled``, ``executor`` and ``pending`` are as for :func:`core.sweep.sweep`.
+    ``progress``, ``cancelled``, ``executor``, ``pending`` and ``effects`` are as for :func:`core.sweep.sweep`;
+    each effect's coupled DAF is kept per realisation (:attr:`MonteCarlo.dafs`).
     """
     if not isinstance(case, Case):
         raise ValueError(f"case = {case!r} is not a Case")
@@ -85,6 +103,7 @@ def monte_carlo(
         raise ValueError(f"seed + realisations − 1 = {case.seed + realisations - 1} exceeds 2³² − 1")
     seeds = np.arange(case.seed, case.seed + realisations)
     table = sweep({"seed": seeds}, case, tol=tol, max_iterations=max_iterations, progress=progress,
-                  cancelled=cancelled, executor=executor, pending=pending)  # fmt: skip
+                  cancelled=cancelled, executor=executor, pending=pending, effects=effects)  # fmt: skip
+    dafs = {effect.label: table[daf_column(effect)] for effect in parse_effects(effects)}
     return MonteCarlo(case, table["seed"], table["std_error"], table["max_error"], table["converged"],
-                      table["iterations"], table.complete, realisations)  # fmt: skip
+                      table["iterations"], table.complete, realisations, dafs)  # fmt: skip

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .codes import allowances
 from .crossing import Crossing
 from .effects import HISTORIES
 from .guideline import THRESHOLD, Guideline
@@ -186,10 +187,18 @@ class Result:
         rows = []
         for axle, static in enumerate(self.crossing.vehicle.static_loads):
             coupled, initial = float(np.max(self.load_coupled[axle])), float(np.max(self.load_initial[axle]))
-            rows.append({"axle": axle + 1, "static_kN": static / 1e3, "peak_coupled_kN": coupled / 1e3,
+            rows.append({"axle": axle + 1, "static_kN": float(static) / 1e3, "peak_coupled_kN": coupled / 1e3,
                          "peak_initial_kN": initial / 1e3, "ratio_coupled": coupled / static,
                          "ratio_initial": initial / static})  # fmt: skip
         return rows
+
+    def code_comparison(self) -> dict | None:
+        """What the design codes allow for dynamic amplification, beside the effects' DAFs (None without
+        effects); for comparison, not a code check (:mod:`core.codes`)."""
+        if not self.effects:
+            return None
+        crossing = self.crossing
+        return allowances(crossing.vehicle.wheels, [history.effect for history in self.effects], crossing.bridge.span)
 
     def summary(self) -> dict:
         """Scalars describing the result, ready for JSON."""
@@ -224,6 +233,7 @@ class Result:
             "warnings": list(self.warnings),
             "wheel_loads": self.wheel_loads(),
             "effects": [history.summary() for history in self.effects],
+            "code_comparison": self.code_comparison(),
             "samples": len(self.t),
             "model": {
                 "vehicle": self.crossing.vehicle.name,

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import budget
 from .case import Case
+from .effects import parse_effects
 from .guideline import THRESHOLD, guideline
 from .parameters import NONDIMENSIONAL, PARAMETERS
 from .results import error_measures
@@ -96,6 +97,7 @@ class SweepTable:
         """Write the table as CSV, with the contract column names as header."""
         seeded = "seed" in self.columns  # a Monte Carlo study: the realisation's seed after the contract's
         extra = tuple(name for name in PHYSICAL_COLUMNS if name in self.columns)
+        extra += tuple(name for name in self.columns if "@" in name)
         names = (*COLUMNS, *(("seed",) if seeded else ()), *extra)
         stream.write(",".join(names) + "\n")
         for row in zip(*(self.columns[name] for name in names), strict=True):
@@ -208,6 +210,7 @@ def sweep(
     cancelled: Callable[[], bool] | None = None,
     executor: Executor | None = None,
     pending: int | None = None,
+    effects=(),
 ) -> SweepTable:
     """Solve every case of a grid with the iteration (falling back as :func:`core.simulate` does), in batches.
 
@@ -226,20 +229,27 @@ def sweep(
         process pool. The table is the same, row for row, as in-process.
     pending : int, optional; with an executor, at most this many tasks submitted and not yet
         done (default: all), so that a shared pool serves others between them.
+    effects : sequence of ``KIND@X``, optional (see :func:`core.simulate`); each adds the columns
+        ``KIND@X_daf``, the coupled response's dynamic amplification factor (NaN where it has none,
+        as for acceleration), and ``KIND@X_peak``, its peak |coupled| in SI units
     """
     base = Case() if base is None else base
     tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
     grid = StudyGrid.of(base, values)
+    effects = parse_effects(effects)
+    for effect in effects:  # the swept parameters leave the bridge's geometry as it is
+        effect.check(base.bridge())
     if executor is None:
-        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled)
+        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects)
     else:
-        outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending)
+        outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects)
     rows = np.flatnonzero(done)
     columns = {name: grid.values(name, rows).astype(float) for name in NONDIMENSIONAL}
     columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
     columns["converged"] = outputs["converged"][rows]
     columns["iterations"] = outputs["iterations"][rows].astype(int)
+    columns.update({name: outputs[name][rows] for effect in effects for name in effect_columns(effect)})
     if "seed" in values:
         columns["seed"] = grid.values("seed", rows).astype(int)
     return SweepTable(columns, bool(done.all()), len(grid))
@@ -248,13 +258,13 @@ def sweep(
 ROWS_AT_ONCE = 4096  # cases built at a time in-process, so that a large study's cases never all exist at once
 
 
-def _solve_in_process(grid, tol, max_iterations, progress, cancelled):
+def _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects=()):
     total = len(grid)
-    outputs, done = _empty_outputs(total), np.zeros(total, dtype=bool)
+    outputs, done = _empty_outputs(total, effects), np.zeros(total, dtype=bool)
     for start in range(0, total, ROWS_AT_ONCE):
         rows = np.arange(start, min(start + ROWS_AT_ONCE, total))
         report = None if progress is None else (lambda finished, _, start=start: progress(start + finished, total))
-        part, finished = _solve_cases(grid.cases(rows), tol, max_iterations, report, cancelled)
+        part, finished = _solve_cases(grid.cases(rows), tol, max_iterations, report, cancelled, effects)
         for name, column in part.items():
             outputs[name][rows] = column
         done[rows] = finished
@@ -263,16 +273,16 @@ def _solve_in_process(grid, tol, max_iterations, progress, cancelled):
     return outputs, done
 
 
-def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: int) -> dict[str, np.ndarray]:
+def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: int, effects=()) -> dict[str, np.ndarray]:
     """One task of a distributed study: the outputs of ``rows`` of ``grid``, in that order."""
-    outputs, _ = _solve_cases(grid.cases(rows), tol, max_iterations, None, None)
+    outputs, _ = _solve_cases(grid.cases(rows), tol, max_iterations, None, None, effects)
     return outputs
 
 
-def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending):
+def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects=()):
     """Submit the grid's rows as tasks, at most ``pending`` at a time, and gather their outputs in row order."""
     total = len(grid)
-    outputs = _empty_outputs(total)
+    outputs = _empty_outputs(total, effects)
     done = np.zeros(total, dtype=bool)
     size = grid.task_size()
     tasks = [np.arange(start, min(start + size, total)) for start in range(0, total, size)]
@@ -284,7 +294,7 @@ def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pendin
                 rows = next(queue, None)
                 if rows is None:
                     break
-                waiting[executor.submit(solve_rows, grid, rows, tol, max_iterations)] = rows
+                waiting[executor.submit(solve_rows, grid, rows, tol, max_iterations, effects)] = rows
             if not waiting:
                 break
             finished, _ = wait(waiting, timeout=0.5, return_when=FIRST_COMPLETED)
@@ -303,15 +313,26 @@ def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pendin
     return outputs, done
 
 
-def _empty_outputs(count: int) -> dict[str, np.ndarray]:
+def daf_column(effect) -> str:
+    """The sweep's column of an effect's coupled DAF: ``KIND@X_daf``."""
+    return f"{effect.label}_daf"
+
+
+def effect_columns(effect) -> tuple[str, str]:
+    """The sweep's columns of an effect: its coupled DAF and its peak |coupled| (SI)."""
+    return daf_column(effect), f"{effect.label}_peak"
+
+
+def _empty_outputs(count: int, effects=()) -> dict[str, np.ndarray]:
     outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations")}
     outputs["converged"] = np.zeros(count, dtype=bool)
+    outputs.update({name: np.full(count, np.nan) for effect in effects for name in effect_columns(effect)})
     return outputs
 
 
-def _solve_cases(cases, tol, max_iterations, progress, cancelled, update="auto"):
+def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), update="auto"):
     """Outputs for ``cases`` (and which were done), solved in batches of crossings of the same shapes."""
-    outputs = _empty_outputs(len(cases))
+    outputs = _empty_outputs(len(cases), effects)
     done = np.zeros(len(cases), dtype=bool)
     crossings = [case.crossing() for case in cases]
     groups: dict[tuple, list[int]] = {}
@@ -324,12 +345,17 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, update="auto")
                 return outputs, done
             chunk = np.array(members[start : start + size])
             results = simulate_crossings([crossings[i] for i in chunk], tol=tol, max_iterations=max_iterations,
-                                         update=update)  # fmt: skip
+                                         update=update, effects=effects)  # fmt: skip
             t = np.stack([result.t for result in results])
             largest, sigma = error_measures(t, np.stack([result.error for result in results]))
             outputs["std_error"][chunk], outputs["max_error"][chunk] = sigma, largest
             outputs["converged"][chunk] = [result.converged for result in results]
             outputs["iterations"][chunk] = [result.iterations for result in results]
+            for k, effect in enumerate(effects):
+                daf, peak = effect_columns(effect)
+                dafs = [result.effects[k].daf() for result in results]
+                outputs[daf][chunk] = [np.nan if value is None else value for value in dafs]
+                outputs[peak][chunk] = [result.effects[k].peak("coupled") for result in results]
             done[chunk] = True
             if progress is not None:
                 progress(int(done.sum()), len(cases))

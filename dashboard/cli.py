@@ -20,6 +20,7 @@ import numpy as np
 
 from core import __version__
 from core.case import Case
+from core.effects import Effect
 from core.files import write_atomically
 from core.guideline import THRESHOLD
 from core.modes_file import read_modes
@@ -83,6 +84,20 @@ PHYSICAL_OPTIONS = {  # option: (help, its non-dimensional twin)
     "--vehicle-mass-t": ("vehicle mass m_v (t); sets κ = m_v/M₁ (2m_v/(mL) on one span)", "--kappa"),
     "--step-mm": ("step height at the entry H_s (mm); sets h_s = H_s/y_st", "--bump"),
 }
+
+
+def _effect(text: str) -> str:
+    try:
+        return Effect.parse(text).label
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def _add_effect_option(parser: argparse.ArgumentParser, adds: str) -> None:
+    parser.add_argument("--effect", type=_effect, action="append", default=[], metavar="KIND@X",
+                        help="a design effect at a section, repeatable: KIND is deflection, moment, shear, acceleration "
+                        "or reaction, X the section in m from the entry (a support for a reaction), e.g. "
+                        f"--effect moment@20 --effect reaction@0; {adds}")  # fmt: skip
 
 
 def _spans(text: str) -> tuple[float, ...]:
@@ -164,6 +179,8 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         default=DEFAULT_MAX_ITERATIONS,
         help="iteration cap, 1–10000 [default: %(default)s]",
     )
+    _add_effect_option(parser, "the summary, --json and the report give its peaks and DAFs, and --csv its "
+                       "histories as KIND@X_coupled, _initial, _constant_force and _quasi_static (SI units)")  # fmt: skip
 
 
 def check_options(args, names) -> None:
@@ -284,6 +301,8 @@ def case_command(case: Case, args: dict) -> list[str]:
     for option in ("method", "tol", "update", "max_iterations", "realisations"):
         if option in args and not (option == "realisations" and args[option] == 1):
             words += ["--" + option.replace("_", "-"), str(args[option])]
+    for effect in args.get("effect", ()):
+        words += ["--effect", effect]
     return words
 
 
@@ -365,6 +384,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_model_options(study)
     study.add_argument("--tol", type=_number, default=DEFAULT_TOL, help="iteration tolerance [default: %(default)g]")
     study.add_argument("--csv", type=Path, metavar="PATH", help="write the table (one row per case)")
+    _add_effect_option(study, "the table gains KIND@X_daf (the coupled DAF) and KIND@X_peak (SI units)")
 
     figures = commands.add_parser(
         "figures",
@@ -513,8 +533,39 @@ def format_summary(result: Result) -> str:
     ]
     if not guide.applies:
         lines.append("Caveat     the guideline's conditions are not met: " + "; ".join(guide.caveats))
+    lines += format_wheel_loads(result) + format_effects(result)
     lines += [f"Warning    {text}" for text in result.warnings]
     return "\n".join(lines)
+
+
+def format_wheel_loads(result: Result) -> list[str]:
+    """One line per axle: the static load, and the peak coupled and initial loads with their ratios."""
+    return [f"{'Wheels' if row['axle'] == 1 else '':11s}axle {row['axle']}: static {row['static_kN']:.1f} kN; peak "
+            f"{row['peak_coupled_kN']:.1f} kN coupled (×{row['ratio_coupled']:.3f}), {row['peak_initial_kN']:.1f} kN "
+            f"on the rigid road (×{row['ratio_initial']:.3f})" for row in result.wheel_loads()]  # fmt: skip
+
+
+def _daf(value) -> str:
+    return "—" if value is None else f"{value:.3f}"
+
+
+def format_effects(result: Result) -> list[str]:
+    """One line per effect (peak coupled and quasi-static, DAFs), and what the codes allow, for comparison."""
+    lines = []
+    for history in result.effects:
+        effect = history.effect
+        lines.append(
+            f"{'Effects' if not lines else '':11s}{effect.label} ({effect.unit}): peak coupled "
+            f"{history.peak('coupled'):.4g}, quasi-static {history.peak('quasi_static'):.4g}; DAF "
+            f"{_daf(history.daf())} (initial loads {_daf(history.daf('initial'))}, constant force "
+            f"{_daf(history.daf('constant_force'))}); {history.method}"
+        )
+    comparison = result.code_comparison()
+    if comparison is not None:
+        lines.append(f"Codes      what design codes allow, {comparison['note']}:")
+        lines += [f"{'':11s}{row['factor']:.2f}  {row['code']} {row['clause']}: {row['applies_to']}"
+                  for row in comparison["allowances"]]  # fmt: skip
+    return lines
 
 
 def format_monte_carlo(study) -> str:
@@ -529,12 +580,16 @@ def format_monte_carlo(study) -> str:
             f"95 % {_percent(stats[name + '_p95'])}"
         )
     lines.append(f"σ_ε above {_percent(THRESHOLD)} in {100 * stats['fraction_important']:.0f} % of realisations")
+    for label, row in study.daf_statistics().items():
+        lines.append(f"DAF {label}: mean {row['mean']:.3f}; 5 % {row['p5']:.3f}, median {row['p50']:.3f}, "
+                     f"95 % {row['p95']:.3f}")  # fmt: skip
     return "\n".join(lines)
 
 
 def _simulate(args) -> Result:
     case = case_from_args(args)
-    return simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update)
+    return simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update,
+                    effects=args.effect)  # fmt: skip
 
 
 def _report(args) -> int:
@@ -545,14 +600,15 @@ def _report(args) -> int:
         print(f"vbi report: error: the coupling iteration {result.message}; no report written "
               "(try --method monolithic or a larger --max-iterations)", file=sys.stderr)  # fmt: skip
         return EXIT_NOT_CONVERGED
-    solver = {name: getattr(args, name) for name in ("method", "tol", "update", "max_iterations", "realisations")}
+    solver = {name: getattr(args, name)
+              for name in ("method", "tol", "update", "max_iterations", "realisations", "effect")}  # fmt: skip
     command = report_command(result.case, solver, args.title, args.notes, str(args.out))
     studies = []
     if args.realisations > 1:
         from core.montecarlo import monte_carlo
 
         study = monte_carlo(result.case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                            progress=_progress_bar(sys.stderr))  # fmt: skip
+                            progress=_progress_bar(sys.stderr), effects=args.effect)  # fmt: skip
         studies.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
     html = render_report(result, title=args.title, notes=args.notes, command=command, studies=studies)
     write_report(args.out, html)
@@ -600,7 +656,7 @@ def _sweep(args) -> int:
     base = base.replace(**{name: float(column[0]) for name, column in physical.items()})
     started = time.perf_counter()
     # sweep() checks every value of every axis before it solves any case
-    table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr))
+    table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr), effects=args.effect)
     seconds = time.perf_counter() - started
     if physical:  # a study in physical units tabulates them too; otherwise the contract's columns alone
         add_physical_columns(table, base)
@@ -702,14 +758,15 @@ def _monte_carlo(args) -> int:
     if args.method != "iterative":
         raise ValueError("--realisations runs the iterative solve; drop --method monolithic")
     study = monte_carlo(case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                        progress=_progress_bar(sys.stderr))  # fmt: skip
+                        progress=_progress_bar(sys.stderr), effects=args.effect)  # fmt: skip
     if args.csv is not None:
         columns = {"seed": study.seeds, "std_error": study.std_error, "max_error": study.max_error,
                    "converged": study.converged.astype(int), "iterations": study.iterations}  # fmt: skip
+        columns.update({f"{label}_daf": values for label, values in study.dafs.items()})
         write_csv(args.csv, columns)
     if args.json:
-        emit(json.dumps({"case": case_command(case, {}), **study.statistics(), "version": __version__}, indent=2,
-                        ensure_ascii=False))  # fmt: skip
+        emit(json.dumps({"case": case_command(case, {}), **study.statistics(), "daf": study.daf_statistics(),
+                         "version": __version__}, indent=2, ensure_ascii=False))  # fmt: skip
     else:
         emit(format_monte_carlo(study))
     return 0 if study.converged.all() else EXIT_NOT_CONVERGED
