@@ -155,15 +155,29 @@ class EffectHistory:
         return values
 
 
-def modal_weights(bridge, effect: Effect) -> np.ndarray:
-    """e_n(x): the effect of each mode's shape at the section (per unit modal coordinate)."""
+def modal_weights(bridge, kind: str, sections, quadrature=None) -> np.ndarray:
+    """e_n(x) at each of ``sections`` (S,): the effect of each mode's shape there, shape (S, modes).
+    ``quadrature`` is :func:`section_quadrature` of the same sections, when several kinds share it."""
+    sections = np.atleast_1d(np.asarray(sections, dtype=float))
     statics = bridge.statics
-    if statics is None or effect.kind == "acceleration":
-        return bridge.shape(np.array([effect.x]))[:, 0]
-    points, weights = _quadrature(statics.supports, effect.x)
-    influence = statics.influence(effect.kind, effect.x, points)
-    inertia = statics.mass_per_length * bridge.frequencies**2
-    return inertia * (bridge.shape(points) @ (weights * influence))
+    if statics is None or kind == "acceleration":
+        return bridge.shape(sections).T
+    rules, shapes = section_quadrature(bridge, sections) if quadrature is None else quadrature
+    ends = np.cumsum([0] + [len(points) for points, _ in rules])
+    weighted = np.empty((len(sections), bridge.modes))
+    for i, (x, (points, weights)) in enumerate(zip(sections, rules, strict=True)):
+        influence = statics.influence(kind, float(x), points)
+        weighted[i] = shapes[:, ends[i] : ends[i + 1]] @ (weights * influence)
+    return statics.mass_per_length * bridge.frequencies**2 * weighted
+
+
+def section_quadrature(bridge, sections):
+    """Each section's quadrature rule along the deck, and the mode shapes at all their points (one evaluation)."""
+    rules = [_quadrature(bridge.statics.supports, float(x)) for x in sections]
+    return rules, bridge.shape(np.concatenate([points for points, _ in rules]))
+
+
+_GAUSS = np.polynomial.legendre.leggauss(6)
 
 
 def _quadrature(supports, x: float) -> tuple[np.ndarray, np.ndarray]:
@@ -171,7 +185,7 @@ def _quadrature(supports, x: float) -> tuple[np.ndarray, np.ndarray]:
     (where the influence lines have kinks or jumps)."""
     length = supports[-1]
     edges = np.unique(np.concatenate([supports, [x]]))
-    nodes, weights = np.polynomial.legendre.leggauss(6)
+    nodes, weights = _GAUSS
     points, all_weights = [], []
     for start, stop in zip(edges[:-1], edges[1:], strict=True):
         cells = max(1, int(np.ceil(_PIECES * (stop - start) / length)))
@@ -188,7 +202,7 @@ class SectionEffect:
     def __init__(self, bridge, effect: Effect):
         effect.check(bridge)
         self.bridge, self.effect = bridge, effect
-        self.weights = modal_weights(bridge, effect)
+        self.weights = modal_weights(bridge, effect.kind, effect.x)[0]
         self.by_mode_acceleration = effect.kind != "acceleration" and bridge.statics is not None
 
     @property
@@ -199,28 +213,163 @@ class SectionEffect:
             return f"mode acceleration: exact static influence line + {counted}"
         return f"modal sum of {counted}" + ("" if self.effect.kind == "acceleration" else ", no stiffness model")
 
-    def static(self, positions, loads) -> np.ndarray:
-        """Σ_l I_E(x, x_l) P_l: the static effect of ``loads`` (W, n) at ``positions`` (W, n)."""
-        influence = self.bridge.statics.influence(self.effect.kind, self.effect.x, positions)
-        return np.sum(influence * loads, axis=0)
+    def influence(self, positions) -> np.ndarray | None:
+        """I_E(x, x_l) for wheels at ``positions`` (W, n); None where the effect has no static term."""
+        if not self.by_mode_acceleration:
+            return None
+        return self.bridge.statics.influence(self.effect.kind, self.effect.x, positions)
 
-    def history(self, positions, loads, forces, q, q_rate) -> np.ndarray:
+    def history(self, positions, loads, forces, q, q_rate, influence=None) -> np.ndarray:
         """The effect under wheel ``loads`` at ``positions`` (W, n), given the modal forces g_n,
-        coordinates q_n and rates q̇_n (modes, n) they produce."""
+        coordinates q_n and rates q̇_n (modes, n) they produce (and, to save its cost, the influence)."""
         bridge, omega = self.bridge, self.bridge.frequencies[:, None]
         if self.effect.kind == "acceleration":
             return self.weights @ (forces - 2 * bridge.damping[:, None] * omega * q_rate - omega**2 * q)
         if not self.by_mode_acceleration:
             return self.weights @ q
-        return self.static(positions, loads) + self.weights @ (q - forces / omega**2)
+        influence = self.influence(positions) if influence is None else influence
+        return np.sum(influence * loads, axis=0) + self.weights @ (q - forces / omega**2)
 
-    def quasi_static(self, positions, static_loads) -> np.ndarray:
+    def quasi_static(self, positions, static_loads, influence=None) -> np.ndarray:
         """The static effect of the static loads (W,) where they stand (α → 0): zero for acceleration."""
         if self.effect.kind == "acceleration":
             return np.zeros(positions.shape[-1])
-        loads = np.broadcast_to(np.asarray(static_loads, dtype=float)[:, None], positions.shape)
+        loads = np.asarray(static_loads, dtype=float)[:, None]
         if not self.by_mode_acceleration:
             bridge = self.bridge
             flexibility = self.weights / (bridge.modal_masses * bridge.frequencies**2)
-            return np.einsum("n,nwk,wk->k", flexibility, bridge.shape(positions), loads)
-        return self.static(positions, loads)
+            return np.einsum("n,nwk,w->k", flexibility, bridge.shape(positions), loads[:, 0])
+        influence = self.influence(positions) if influence is None else influence
+        return np.sum(influence * loads, axis=0)
+
+    def histories(self, positions, loads: dict, states: dict, static_loads, on=slice(None)) -> EffectHistory:
+        """The four histories, from the wheels' ``positions`` (W, n), the ``loads`` (W, n) of each of
+        "coupled", "initial" and "constant_force", and the modal (g, q, q̇) they produce; kept from ``on``."""
+        influence = self.influence(positions)
+        each = {name: self.history(positions, loads[name], *states[name], influence=influence)[on]
+                for name in ("coupled", "initial", "constant_force")}  # fmt: skip
+        each["quasi_static"] = self.quasi_static(positions, static_loads, influence)[on]
+        return EffectHistory(self.effect, method=self.method, **each)
+
+
+class Replay:
+    """A finished result's crossing sampled again, with the modal response to each of its load histories:
+    effects can then be evaluated after the solve, at any section, without solving again."""
+
+    def __init__(self, result):
+        from .crossing import Grid  # the grid imports the bridge, which imports these statics' users
+
+        crossing = result.crossing
+        step = float(result.t[1] - result.t[0])
+        grid = Grid.of([crossing], step)
+        if grid.t.shape[1] - grid.entry != len(result.t) or not np.allclose(grid.t[0, grid.entry :], result.t):
+            raise ValueError("the result's time samples cannot be reproduced; solve again with effects=")
+        approach = grid.initial_loads[0][:, : grid.entry]  # off the bridge, coupled and initial loads agree
+        self.crossing, self.entry = crossing, grid.entry
+        self.positions = grid.positions[0]
+        static = np.broadcast_to(crossing.vehicle.static_loads[:, None], self.positions.shape)
+        self.loads = {"coupled": np.concatenate([approach, result.load_coupled], axis=1),
+                      "initial": grid.initial_loads[0], "constant_force": static}  # fmt: skip
+        self.states = {name: tuple(part[0] for part in grid.modal_states(loads[None]))
+                       for name, loads in self.loads.items()}  # fmt: skip
+
+    def effect(self, effect) -> EffectHistory:
+        section = SectionEffect(self.crossing.bridge, Effect.parse(effect))
+        return section.histories(self.positions, self.loads, self.states, self.crossing.vehicle.static_loads,
+                                 slice(self.entry, None))  # fmt: skip
+
+
+def effects_of(result, effects) -> tuple[EffectHistory, ...]:
+    """The effects ``KIND@X`` of a finished :class:`core.results.Result`, from its wheel loads: the same
+    histories as ``simulate(..., effects=...)`` gives."""
+    effects = parse_effects(effects)
+    if not effects:
+        return ()
+    replay = Replay(result)
+    return tuple(replay.effect(effect) for effect in effects)
+
+
+ENVELOPE_KINDS = ("moment", "shear", "deflection", "acceleration")
+ENVELOPE_SECTIONS = 41
+
+
+@dataclass(frozen=True, eq=False)
+class DeckEffects:
+    """Effects along the whole deck for one crossing: envelopes, peaks and DAFs at evenly spaced sections
+    (the supports among them), and the reaction at each support.
+
+    Attributes
+    ----------
+    sections : ndarray (S,), m from the entry
+    highest, lowest : dict kind → dict history → ndarray (S,), the largest and smallest value over the crossing
+        of each history ("coupled", "initial", "constant_force", "quasi_static")
+    reactions : tuple of EffectHistory, one per support (empty for a bridge without a stiffness model)
+    methods : dict kind → how it was computed
+    """
+
+    sections: np.ndarray
+    highest: dict
+    lowest: dict
+    reactions: tuple
+    methods: dict
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        return tuple(self.highest)
+
+    def nearest(self, x: float) -> int:
+        """The index of the section nearest ``x`` (m)."""
+        return int(np.argmin(np.abs(self.sections - x)))
+
+    def peak(self, kind: str, index: int, history: str = "coupled") -> float:
+        return float(max(abs(self.highest[kind][history][index]), abs(self.lowest[kind][history][index])))
+
+    def daf(self, kind: str, index: int, history: str = "coupled") -> float | None:
+        """max |history| / max |quasi-static| at section ``index``; None for acceleration or no static effect."""
+        static = self.peak(kind, index, "quasi_static")
+        if kind == "acceleration" or not static > 0:
+            return None
+        return self.peak(kind, index, history) / static
+
+
+def deck_effects(result, sections: int = ENVELOPE_SECTIONS) -> DeckEffects:
+    """Envelopes of every effect along the deck of a finished result (see :class:`DeckEffects`): every
+    section at once, as :class:`SectionEffect` computes one."""
+    replay = Replay(result)
+    bridge, vehicle = result.crossing.bridge, result.crossing.vehicle
+    places = np.unique(np.concatenate([np.linspace(0.0, bridge.span, sections), bridge.supports]))
+    kinds = ENVELOPE_KINDS if bridge.statics is not None else ("deflection", "acceleration")
+    on = slice(replay.entry, None)
+    omega, damping = bridge.frequencies[:, None], bridge.damping[:, None]
+    positions = replay.positions[:, on]
+    highest, lowest, methods = {}, {}, {}
+    quadrature = section_quadrature(bridge, places) if bridge.statics is not None else None
+    for kind in kinds:
+        weights = modal_weights(bridge, kind, places, quadrature)  # (S, modes)
+        accelerated = kind != "acceleration" and bridge.statics is not None
+        influence = bridge.statics.influence(kind, places, positions) if accelerated else None  # (S, W, n)
+        histories = {}
+        for name in ("coupled", "initial", "constant_force"):
+            forces, q, q_rate = (part[:, on] for part in replay.states[name])
+            if kind == "acceleration":
+                histories[name] = weights @ (forces - 2 * damping * omega * q_rate - omega**2 * q)
+            elif not accelerated:
+                histories[name] = weights @ q
+            else:
+                static = np.einsum("swk,wk->sk", influence, replay.loads[name][:, on])
+                histories[name] = static + weights @ (q - forces / omega**2)
+        if kind == "acceleration":
+            histories["quasi_static"] = np.zeros_like(histories["coupled"])
+        elif accelerated:
+            histories["quasi_static"] = np.einsum("swk,w->sk", influence, vehicle.static_loads)
+        else:
+            flexibility = weights / (bridge.modal_masses * bridge.frequencies**2)
+            histories["quasi_static"] = np.einsum("sn,nwk,w->sk", flexibility, bridge.shape(positions),
+                                                  vehicle.static_loads)  # fmt: skip
+        highest[kind] = {name: values.max(axis=1) for name, values in histories.items()}
+        lowest[kind] = {name: values.min(axis=1) for name, values in histories.items()}
+        methods[kind] = SectionEffect(bridge, Effect(kind, float(places[0]), kind)).method
+    reactions = ()
+    if bridge.statics is not None:
+        reactions = tuple(replay.effect(Effect("reaction", s, f"reaction@{s:g}")) for s in bridge.statics.supports)
+    return DeckEffects(places, highest, lowest, reactions, methods)

@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .case import Case
+from .effects import parse_effects
 from .guideline import THRESHOLD
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL
-from .effects import parse_effects
 from .sweep import daf_column, sweep
 from .validation import check_integer
 
@@ -72,7 +72,8 @@ class MonteCarlo:
             if not len(values):
                 continue
             row = {"mean": float(np.mean(values))}
-            row.update({f"p{q}": float(v) for q, v in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True)})
+            points = np.percentile(values, PERCENTILES)
+            row.update({f"p{q}": float(v) for q, v in zip(PERCENTILES, points, strict=True)})
             out[label] = row
         return out
 

@@ -8,7 +8,7 @@ from . import budget
 from .case import Case
 from .coupling import UPDATES, couple, solve_monolithic
 from .crossing import Crossing, Grid
-from .effects import EffectHistory, SectionEffect, parse_effects
+from .effects import SectionEffect, parse_effects
 from .guideline import guideline
 from .results import Result
 from .validation import check_choice, check_integer, check_number
@@ -121,13 +121,9 @@ def simulate_crossings(
     results = []
     for i, (crossing, coupled) in enumerate(zip(grid.crossings, solutions, strict=True)):
         y_static = crossing.static_deflection
-        histories = []
-        for section in sections[i]:
-            positions = grid.positions[i]
-            each = {name: section.history(positions, loads[name][i], *(part[i] for part in states[name]))[on]
-                    for name in ("coupled", "initial", "constant_force")}  # fmt: skip
-            each["quasi_static"] = section.quasi_static(positions, crossing.vehicle.static_loads)[on]
-            histories.append(EffectHistory(section.effect, method=section.method, **each))
+        mine = {name: tuple(part[i] for part in states[name]) for name in states} if effects else {}
+        histories = [section.histories(grid.positions[i], {name: loads[name][i] for name in loads}, mine,
+                                       crossing.vehicle.static_loads, on) for section in sections[i]]  # fmt: skip
         results.append(Result(
             crossing=crossing,
             case=None,

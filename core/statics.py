@@ -53,9 +53,10 @@ class BeamStatics:
         index = int(np.argmin(gaps))
         return index if gaps[index] <= tolerance * self.length else None
 
-    def influence(self, kind: str, x: float, a) -> np.ndarray:
+    def influence(self, kind: str, x, a) -> np.ndarray:
         """The effect ``kind`` at section ``x`` (m; for a reaction, the support's position) of a unit
-        load at each of ``a`` (m, any shape); zero for a load off the beam."""
+        load at each of ``a`` (m, any shape); zero for a load off the beam. For an array of sections
+        ``x`` (S,) (not reactions), the result has shape (S, *a.shape)."""
         a = np.asarray(a, dtype=float)
         length = self.length
         on = (a >= 0) & (a <= length)
@@ -64,14 +65,15 @@ class BeamStatics:
             index = self.support_index(x)
             if index is None:
                 raise ValueError(f"x = {x:g} m is not a support; the supports are at {_listed(self.supports)} m")
-            values = self._reaction(index, a_on)
-        else:
-            values = self._simple(kind, x, a_on)
-            interior = self.interior
-            if interior.size:
-                redundants = self._redundants(a_on)  # (J, ...)
-                at_supports = np.stack([self._simple(kind, x, s) for s in interior])
-                values = values - np.tensordot(at_supports, redundants, axes=(0, 0))
+            return np.where(on, self._reaction(index, a_on), 0.0)
+        sections = np.asarray(x, dtype=float)
+        x_full = sections.reshape(sections.shape + (1,) * a.ndim)
+        values = self._simple(kind, x_full, a_on)
+        interior = self.interior
+        if interior.size:
+            redundants = self._redundants(a_on)  # (J, *a.shape), the same for every section
+            at_supports = self._simple(kind, sections[..., None], interior)  # (*S, J)
+            values = values - np.tensordot(at_supports, redundants, axes=(-1, 0))
         return np.where(on, values, 0.0)
 
     def _simple(self, kind: str, x: float, a: np.ndarray) -> np.ndarray:

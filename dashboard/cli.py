@@ -95,8 +95,8 @@ def _effect(text: str) -> str:
 
 def _add_effect_option(parser: argparse.ArgumentParser, adds: str) -> None:
     parser.add_argument("--effect", type=_effect, action="append", default=[], metavar="KIND@X",
-                        help="a design effect at a section, repeatable: KIND is deflection, moment, shear, acceleration "
-                        "or reaction, X the section in m from the entry (a support for a reaction), e.g. "
+                        help="a design effect at a section, repeatable: KIND is deflection, moment, shear, "
+                        "acceleration or reaction, X the section in m from the entry (a support for a reaction), e.g. "
                         f"--effect moment@20 --effect reaction@0; {adds}")  # fmt: skip
 
 
@@ -180,7 +180,7 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         help="iteration cap, 1–10000 [default: %(default)s]",
     )
     _add_effect_option(parser, "the summary, --json and the report give its peaks and DAFs, and --csv its "
-                       "histories as KIND@X_coupled, _initial, _constant_force and _quasi_static (SI units)")  # fmt: skip
+                       "histories as KIND@X_coupled, _initial, _constant_force and _quasi_static (SI)")  # fmt: skip
 
 
 def check_options(args, names) -> None:
@@ -607,8 +607,11 @@ def _report(args) -> int:
     if args.realisations > 1:
         from core.montecarlo import monte_carlo
 
+        # the DAFs' distribution: of the effects asked for, else of the moment at the response point
+        bridge = result.crossing.bridge
+        effects = args.effect or ([f"moment@{result.crossing.response_point!r}"] if bridge.statics is not None else [])
         study = monte_carlo(result.case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                            progress=_progress_bar(sys.stderr), effects=args.effect)  # fmt: skip
+                            progress=_progress_bar(sys.stderr), effects=effects)  # fmt: skip
         studies.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
     html = render_report(result, title=args.title, notes=args.notes, command=command, studies=studies)
     write_report(args.out, html)

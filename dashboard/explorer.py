@@ -31,6 +31,8 @@ from core.vehicles import modes as vehicle_modes
 from dashboard.cli import report_command
 
 from . import links, live, tasks
+from .effects_view import KINDS as EFFECT_KINDS
+from .effects_view import EffectPlots, brief, table
 from .inputs import (
     BRIDGE,
     BRIDGE_KINDS,
@@ -53,7 +55,7 @@ from .inputs import (
     linkable_vehicle,
     span_shares,
 )
-from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache
+from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache, lane_for
 from .layout import Layout
 from .presets import BRIDGES, CASES, NOTES, STUDIES
 from .schematic import vehicle_svg, vehicle_table
@@ -122,7 +124,14 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     report_title = param.String(default="VBI Explorer report", label="Report title")
     report_notes = param.String(default="", label="Notes for the report")
 
+    show_effects = param.Boolean(default=False, label="Compute design effects: moment, shear, deflection, "
+                                 "acceleration and reactions along the deck, with DAFs")  # fmt: skip
+    effect_kind = param.Selector(default="moment", objects=EFFECT_KINDS, label="Effect drawn along the deck")
+    effect_x = param.Number(default=20.0, bounds=(0.0, 10_000.0), step=0.5,
+                            label="Section x (m from the entry; or click the bridge)")  # fmt: skip
+
     result = param.Parameter(default=None, precedence=-1, doc="The last result that solved and converged.")
+    deck = param.Parameter(default=None, precedence=-1, doc="Design effects along the deck for the result shown.")
     status = param.String(default="", precedence=-1, doc="Why the inputs on screen are not the result shown.")
     computing = param.Boolean(default=False, precedence=-1, doc="A solve for the inputs on screen is running.")
 
@@ -132,8 +141,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._location = location
         self._document = pn.state.curdoc if pn.state.curdoc is not None and pn.state.curdoc.session_context else None
         self._pool = pool if pool is not None else InlinePool()
-        self._solver = LatestSolve(self._pool, cache if cache is not None else ResultCache(), self.dispatch,
-                                   self._deliver, self._set_computing)  # fmt: skip
+        cache = cache if cache is not None else ResultCache()
+        self._solver = LatestSolve(self._pool, cache, self.dispatch, self._deliver, self._set_computing)
+        self._decks = LatestSolve(self._pool, cache, self.dispatch, self._deliver_deck, lambda busy: None,
+                                  task=tasks.deck, lane=lambda result: lane_for(result.case, result.method))
         self._requested = None  # the key of the newest solve asked for
         self._fallen_back = False
         self._link_note = ""
@@ -141,6 +152,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._solve_seconds = 0.0  # how long the last solve took, request to result
         self._applying_preset = False
         self.plots = live.CasePlots()
+        self.effect_plots = EffectPlots(self.place_section, large=self.present)
+        self._deck_result = None  # the result whose effects self.deck holds
+        self._daf_brief = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS])
+        self._effects_text = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS, NOTICE_CSS])
         self._gauge = pn.indicators.Gauge(
             label="σ_ε", value=0.0, bounds=(0, 20), format="{value} %", colors=[(0.25, "#2ca02c"), (1, "#d62728")],
             custom_opts={"animation": False}, width=260, height=260, css_classes=["vbi-gauge"],
@@ -214,7 +229,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
     def _session_destroyed(self, context) -> None:
         """Release what this session holds: nothing waits for it any more."""
-        self._solver.closed = True
+        self._solver.closed = self._decks.closed = True
         for study in (self._family_study, self._map_study, self._roughness_study):
             study.cancel()
         release_memory()
@@ -552,6 +567,48 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         except Exception as error:  # a report must never break the session
             self.status = f"The report could not be written: {error}"
             return None
+
+    # -- design effects -------------------------------------------------------------------
+    @param.depends("result", "show_effects", watch=True)
+    def _request_deck(self):
+        """Ask for the effects along the deck of the result shown, when they are wanted; a worker computes them."""
+        if not self.show_effects:
+            self._daf_brief.object = ""
+            return
+        if self.result is not None:
+            if self._deck_result is not self.result:
+                self._effects_text.object = notice("Computing the design effects…", "info")
+            self._decks.request(self.result)
+
+    def _deliver_deck(self, key, outcome: tasks.Outcome) -> None:
+        (result,) = key
+        if result is not self.result:
+            return
+        if not outcome.ok:
+            self._effects_text.object = notice(f"The design effects could not be computed: {outcome.message}",
+                                               "warning")  # fmt: skip
+            return
+        self._deck_result = result
+        self.deck = outcome.payload
+
+    @param.depends("deck", "effect_kind", "effect_x", watch=True)
+    def _redraw_effects(self):
+        self.dispatch(self._draw_effects)
+
+    def _draw_effects(self):
+        deck = self.deck
+        if deck is None or not self.show_effects:
+            return
+        kind = self.effect_kind if self.effect_kind in deck.kinds else "deflection"
+        self.effect_plots.update(deck, kind, self.effect_x)
+        self._effects_text.object = table(deck, self.effect_x, self.result)
+        self._daf_brief.object = brief(deck, self.effect_x)
+
+    def place_section(self, x) -> None:
+        """A click on the bridge: the section moves to the nearest 0.1 m on the deck."""
+        if x is None or not math.isfinite(x) or self.result is None:
+            return
+        self.effect_x = round(min(max(float(x), 0.0), self.result.crossing.bridge.span), 1)
 
     # -- views ----------------------------------------------------------------------------
     @param.depends("result", "x_axis", "axle", watch=True)

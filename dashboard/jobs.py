@@ -136,24 +136,27 @@ class InlinePool:
         pass
 
 
-def lane_for(case, method: str) -> str:
+def lane_for(case, method: str, tol: float | None = None) -> str:
     """The fast lane for cases estimated small, the heavy one otherwise (raises ValueError over the budget)."""
     estimate = budget.check(budget.cost(case.crossing(), method))
     return FAST if estimate.bytes <= FAST_LANE_BYTES else HEAVY
 
 
 class LatestSolve:
-    """One session's single-case solves: at most one running, and only the newest request waiting.
+    """One session's single-case solves (or another task of one session, ``task(*key)``): at most one
+    running, and only the newest request waiting.
 
     A new request supersedes one still waiting, so a dragged slider never queues its past values.
     ``deliver(key, outcome)`` is called, through ``dispatch`` (which runs a callable on the session's
     own thread with its document locked), for each finished solve newer than the last one delivered:
     a slow solve never replaces a newer result taken from the cache. ``busy(flag)`` says when solving
-    starts and stops.
+    starts and stops. ``lane(*key)`` chooses the lane (raising ValueError to refuse).
     """
 
-    def __init__(self, pool, cache: ResultCache, dispatch: Callable, deliver: Callable, busy: Callable):
+    def __init__(self, pool, cache: ResultCache, dispatch: Callable, deliver: Callable, busy: Callable,
+                 task: Callable = tasks.solve, lane: Callable | None = None):  # fmt: skip
         self._pool, self._cache, self._dispatch = pool, cache, dispatch
+        self._task, self._lane = task, lane if lane is not None else lane_for
         self._deliver, self._busy = deliver, busy
         self._waiting = None  # (sequence, key) of the newest request not yet started
         self._running = False
@@ -161,10 +164,10 @@ class LatestSolve:
         self._delivered = 0  # the sequence number of the last outcome delivered
         self.closed = False
 
-    def request(self, case, method: str, tol: float) -> None:
-        """Solve ``case`` (or take it from the cache); called on the session's thread."""
+    def request(self, *key) -> None:
+        """Solve ``key`` (case, method, tol), or take it from the cache; called on the session's thread."""
         self._requests += 1
-        key = (case, method, tol)
+        key = tuple(key)
         cached = self._cache.get(key)
         if cached is not None:
             self._waiting = None
@@ -189,9 +192,8 @@ class LatestSolve:
         self._running = True
         self._busy(True)
         sequence, key = waiting
-        case, method, tol = key
         try:
-            future = self._pool.submit(lane_for(case, method), tasks.solve, case, method, tol)
+            future = self._pool.submit(self._lane(*key), self._task, *key)
         except ValueError as error:  # over the budget: refused before anything runs
             future = Future()
             future.set_result(Outcome("refused", message=str(error)))

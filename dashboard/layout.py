@@ -94,15 +94,30 @@ class Layout:
                 pn.Row(figures["deflection"], figures["error"], sizing_mode="stretch_width"),
                 figures["loads"], vehicle, sizing_mode="stretch_width",
             )  # fmt: skip
-        indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error), self._verdict,
-                            sizing_mode="stretch_width")  # fmt: skip
+        indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error, self._daf_brief, width=230),
+                            self._verdict, sizing_mode="stretch_width")  # fmt: skip
         return pn.Column(
             pn.Card(pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"), title="What am I looking at?",
                     collapsed=False, sizing_mode="stretch_width"),
             self._status, self._busy, indicators, figures["deflection"],
             pn.Row(figures["error"], figures["loads"], sizing_mode="stretch_width"),
-            vehicle, sizing_mode="stretch_width",
+            vehicle, self._effects_card(), sizing_mode="stretch_width",
         )  # fmt: skip
+
+    def _effects_card(self):
+        """Moments, shears, reactions and acceleration along the deck, with DAFs: computed when switched on."""
+        controls = pn.Param(self.param, parameters=["show_effects", "effect_kind", "effect_x"], show_name=False,
+                            widgets={"effect_kind": {"type": pn.widgets.RadioButtonGroup,
+                                                     "sizing_mode": "stretch_width"},
+                                     "effect_x": {"type": pn.widgets.FloatInput, "width": 260}},
+                            sizing_mode="stretch_width")  # fmt: skip
+        shown = pn.Column(
+            pn.pane.Bokeh(self.effect_plots.schematic, sizing_mode="stretch_width"),
+            pn.pane.Bokeh(self.effect_plots.envelope, sizing_mode="stretch_width"),
+            self._effects_text, sizing_mode="stretch_width", visible=self.param.show_effects,
+        )  # fmt: skip
+        return pn.Card(controls, shown, title="Design effects: moment, shear, reactions, acceleration and DAFs",
+                       collapsed=False, sizing_mode="stretch_width", css_classes=["vbi-effects-card"])  # fmt: skip
 
     def _main(self):
         family, interaction = self._studies()

@@ -22,9 +22,11 @@ from bokeh.plotting import figure
 from bokeh.resources import Resources
 
 from core import __version__, simulate
+from core.effects import deck_effects
 from core.files import write_atomically
 
 from . import live, plots
+from .effects_view import envelope_figures, monte_carlo_table, requested_table, table
 from .text import bold_to_html
 from .verdict import verdict
 
@@ -69,6 +71,8 @@ h1 { margin-bottom: 0.2rem; } h2 { border-bottom: 1px solid #ddd; padding-bottom
 .numbers { font-size: 1.4rem; margin: 0.3rem 0 0.6rem; }
 table { border-collapse: collapse; margin-right: 2rem; display: inline-table; vertical-align: top; }
 td, th { padding: 0.2rem 0.8rem 0.2rem 0; text-align: left; border-bottom: 1px solid #eee; }
+caption { text-align: left; font-weight: 600; padding: 0.6rem 0 0.2rem; }
+.vbi-hint { color: #555; font-size: 0.9em; }
 pre { background: #f6f6f6; padding: 0.8rem; overflow-x: auto; white-space: pre-wrap; word-break: break-all; }
 """
 
@@ -154,7 +158,9 @@ def render_report(
     studies = studies or []
     study_figures = {f"study{index}": _figure(plots.study_element(kind, outcome, options))
                      for index, (_, kind, outcome, options) in enumerate(studies)}  # fmt: skip
-    models = {**figures, "gamma": explorer, **study_figures}
+    deck = deck_effects(result)
+    envelopes = {f"envelope_{kind}": figure for kind, figure in envelope_figures(deck).items()}
+    models = {**figures, "gamma": explorer, **study_figures, **envelopes}
     resources = inline_resources(list(models.values()))
     script, divs = components(models)
     kind, verdict_markdown = verdict(result)
@@ -196,8 +202,12 @@ def render_report(
     notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
     written = now.strftime("%Y-%m-%d %H:%M UTC")
     study_sections = "".join(
-        f"<h2>{html.escape(heading)}</h2>\n{divs[f'study{index}']}\n" for index, (heading, *_) in enumerate(studies)
+        f"<h2>{html.escape(heading)}</h2>\n{divs[f'study{index}']}\n"
+        + (monte_carlo_table(outcome) if kind == "distribution" else "")
+        for index, (heading, kind, outcome, _) in enumerate(studies)
     )
+    effects_html = requested_table(result) + table(deck, result.crossing.response_point, result)
+    envelope_html = "\n".join(divs[name] for name in envelopes)
     ranges = "all parameters inside" if guide.in_studied_range else html.escape("; ".join(guide.outside))
     return _check_self_contained(f"""<!DOCTYPE html>
 <html lang="en">
@@ -231,6 +241,13 @@ on a rigid road) and with the coupled vehicle.</p>
 {divs["error"]}
 <h2>Wheel load</h2>
 {divs["loads"]}
+<h2>Design effects</h2>
+<p>Moment, shear, deflection and acceleration along the deck, and the reactions, for this crossing. Each DAF is
+the largest |effect| over the crossing divided by the largest |quasi-static effect| (the static loads where
+they stand). The codes' allowances are listed for comparison only: this is not a code check.</p>
+{effects_html}
+<h3>Envelopes along the deck</h3>
+{envelope_html}
 <h2>Solver and convergence</h2>
 <table>{_rows(solver_rows)}</table>
 {divs["convergence"]}

@@ -12,6 +12,7 @@ import resource
 from dataclasses import dataclass
 
 from core import simulate
+from core.effects import deck_effects
 
 WORKER_ADDRESS_SPACE = 4 * 2**30  # bytes: a runaway allocation fails in the worker, not on the machine
 
@@ -58,6 +59,11 @@ def guarded(function, *args, **kwargs) -> Outcome:
 def solve(case, method: str, tol: float) -> Outcome:
     """One case, as :func:`core.simulate`."""
     return guarded(simulate, case, method=method, tol=tol)
+
+
+def deck(result) -> Outcome:
+    """Design effects along the deck of a result (:func:`core.effects.deck_effects`)."""
+    return guarded(deck_effects, result)
 
 
 def report(result, options: dict) -> Outcome:

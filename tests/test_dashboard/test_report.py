@@ -116,3 +116,30 @@ def test_a_failing_export_is_a_message_not_a_crash(monkeypatch):
     assert Path  # the session goes on
     app.alpha = 0.12
     assert app.result.case.alpha == 0.12
+
+
+def test_the_report_has_the_design_effects_with_their_dafs_and_the_codes():
+    from core.effects import deck_effects
+
+    case = Case(vehicle="two-axle", spans=(0.3, 0.4, 0.3), bump=2.0)
+    result = simulate(case, effects=["moment@12", "reaction@12"])
+    page = render_report(result, title="t", command="vbi report")
+    assert "<h2>Design effects</h2>" in page
+    assert "The effects asked for" in page and "moment@12 (kN·m)" in page
+    assert f"<td>{result.effect('moment@12').daf():.3f}</td>" in page
+    deck = deck_effects(result)
+    middle = deck.nearest(result.crossing.response_point)
+    assert f"<td>{deck.daf('moment', middle):.3f}</td>" in page
+    for support in (0, 12, 28, 40):
+        assert f"reaction at {support:g} m (kN)" in page
+    assert "for comparison, not a code check" in page and "CSA S6 clause 3.8.4.5.3" in page
+    assert "Peak wheel loads" in page and "axle 2" in page
+    assert page.count("along the deck (") == 4  # an envelope per effect: moment, shear, deflection, acceleration
+
+
+def test_a_report_with_realisations_gives_the_dafs_distribution(tmp_path, capsys):
+    out = tmp_path / "mc.html"
+    assert main(["report", "--roughness", "C", "--realisations", "4", "--out", str(out)]) == 0
+    page = out.read_text()
+    assert "Coupled DAF over 4 roughness realisations" in page
+    assert "moment@20.0" in page
