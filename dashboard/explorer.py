@@ -91,7 +91,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     modes = param.Integer(3, bounds=(PARAMETERS["modes"].low, PARAMETERS["modes"].high), label="Bridge modes")
     method = param.Selector(default="iterative", objects=["iterative", "monolithic"], label="Coupling method")
     tol = param.Selector(default=1e-4, objects=TOLERANCES, label="Iteration tolerance")
-    axle = param.Integer(default=1, bounds=(1, 10), label="Axle whose load is plotted (1 leads)")
+    axle = param.Integer(default=1, bounds=(0, 10), label="Axle whose load is plotted (1 leads; 0: every axle)")
     x_axis = param.Selector(
         default="time", objects={"time t (s)": "time", "position x/L": "position"}, label="Horizontal axis"
     )

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from bokeh.core.properties import value
 from bokeh.models import BoxAnnotation, ColumnDataSource, DataRange1d, HoverTool, Legend, LegendItem, Span
+from bokeh.palettes import Category10
 from bokeh.plotting import figure
 
 from core import THRESHOLD
@@ -26,13 +27,19 @@ SAME_LABEL_SHORT = "constant force = initial loads"
 FONTS = {False: {"title": "14px", "axis": "14px", "ticks": "12px", "legend": "13px"},
          True: {"title": "20px", "axis": "20px", "ticks": "18px", "legend": "18px"}}
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
+AXLE_COLORS = list(Category10[10])
 
 
 def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
-    """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one)."""
+    """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one;
+    0 for every axle)."""
     static = result.crossing.vehicle.static_loads[:, None]
     axles = len(static)
+    every = axle == 0 and axles > 1
     index = min(max(axle, 1), axles) - 1
+    title = "Wheel load" if axles == 1 else f"Load on axle {index + 1} of {axles} (1 leads)"
+    if every:
+        title = f"Loads on all {axles} axles: coupled solid, rigid road dashed"
     return {
         "x_axis": x_axis,
         "t": result.t,
@@ -43,7 +50,10 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
         "error_percent": 100 * result.error,
         "load_initial": (result.load_initial / static)[index],
         "load_coupled": (result.load_coupled / static)[index],
-        "load_title": "Wheel load" if axles == 1 else f"Load on axle {index + 1} of {axles} (1 leads)",
+        "load_title": title,
+        "every_axle": every,
+        "loads_initial": result.load_initial / static,
+        "loads_coupled": result.load_coupled / static,
         "residuals": np.asarray(result.residuals, dtype=float),
         "tol": result.tol,
         "method": result.method,
@@ -81,6 +91,7 @@ class CasePlots:
             "deflection": ColumnDataSource({"x": [], "y_constant_force": [], "y_initial": [], "y_coupled": []}),
             "error": ColumnDataSource({"x": [], "error": []}),
             "loads": ColumnDataSource({"x": [], "initial": [], "coupled": []}),
+            "axles": ColumnDataSource({"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}),
             "convergence": ColumnDataSource({"iteration": [], "residual": []}),
         }
         self._built: dict = {}
@@ -139,6 +150,9 @@ class CasePlots:
         plot.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
         initial = plot.line("x", "initial", source=source, color=COLORS["initial"], line_width=2.5)
         coupled = plot.line("x", "coupled", source=source, color=COLORS["coupled"], line_width=2.5)
+        axles = self.sources["axles"]
+        plot.multi_line("xs", "initial", source=axles, color="color", line_width=1.5, line_dash="dashed")
+        plot.multi_line("xs", "coupled", source=axles, color="color", line_width=2.5)
         _legend(plot, [("initial (rigid road)", initial), ("coupled", coupled)])
         plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@coupled{0.000}"),
                                                                 ("initial", "@initial{0.000}")]))  # fmt: skip
@@ -163,7 +177,15 @@ class CasePlots:
         self.sources["deflection"].data = {"x": x, "y_constant_force": data["y_constant_force"],
                                            "y_initial": data["y_initial"], "y_coupled": data["y_coupled"]}  # fmt: skip
         self.sources["error"].data = {"x": x, "error": data["error_percent"]}
-        self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
+        if data["every_axle"]:
+            self.sources["loads"].data = {"x": [], "initial": [], "coupled": []}
+            count = len(data["loads_coupled"])
+            self.sources["axles"].data = {"xs": [x] * count, "initial": list(data["loads_initial"]),
+                                          "coupled": list(data["loads_coupled"]), "color": AXLE_COLORS[:count],
+                                          "axle": list(range(1, count + 1))}  # fmt: skip
+        else:
+            self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
+            self.sources["axles"].data = {"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}
         residuals = data["residuals"]
         self.sources["convergence"].data = {"iteration": np.arange(1, len(residuals) + 1), "residual": residuals}
         for name in self._built:
@@ -207,7 +229,7 @@ def _style(plot, sizes: dict) -> None:
 
 
 def figures_for(result) -> dict:
-    """The four figures filled with ``result``, for a report."""
+    """The four figures filled with ``result``, for a report (the loads of every axle)."""
     plots = CasePlots()
-    plots.update(frame(result, "time"))
+    plots.update(frame(result, "time", axle=0))
     return plots.figures

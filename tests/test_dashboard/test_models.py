@@ -144,6 +144,12 @@ def test_the_load_plot_follows_the_chosen_axle(app):
     expected = app.result.load_coupled[2] / app.result.crossing.vehicle.static_loads[2]
     assert np.allclose(app.plots.sources["loads"].data["coupled"], expected)
     assert app.plots.loads.title.text == "Load on axle 3 of 5 (1 leads)"
+    app.axle = 0
+    drawn = app.plots.sources["axles"].data
+    assert len(drawn["coupled"]) == 5 and app.plots.sources["loads"].data["coupled"] == []
+    for axle, coupled in enumerate(drawn["coupled"]):
+        assert np.allclose(coupled, app.result.load_coupled[axle] / app.result.crossing.vehicle.static_loads[axle])
+    assert app.plots.loads.title.text == "Loads on all 5 axles: coupled solid, rigid road dashed"
 
 
 @pytest.mark.parametrize(
