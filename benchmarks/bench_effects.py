@@ -35,9 +35,9 @@ def main() -> None:
         after = median_seconds(lambda result=result, effects=effects: effects_of(result, effects), repeats=31)
         deck = median_seconds(lambda result=result: deck_effects(result), repeats=11)
         print(f"  {name}: deflection-only solve {1e3 * plain:.2f} ms")
-        print(f"    5 effects inside the solve      {1e3 * with_effects:8.2f} ms  {with_effects / plain:5.2f}x the solve")
-        print(f"    5 effects after the solve       {1e3 * after:8.2f} ms  {after / plain:5.2f}x the solve")
-        print(f"    whole deck (41+ sections, 4 kinds, reactions) {1e3 * deck:8.2f} ms  {deck / plain:5.2f}x the solve")
+        for what, seconds in (("5 effects inside the solve", with_effects), ("5 effects after the solve", after),
+                              ("whole deck (41+ sections, 4 kinds, reactions)", deck)):  # fmt: skip
+            print(f"    {what:46s} {1e3 * seconds:8.2f} ms  {seconds / plain:5.2f}x the solve")
 
 
 if __name__ == "__main__":

@@ -89,10 +89,12 @@ def monte_carlo(
     executor: Executor | None = None,
     pending: int | None = None,
     effects=(),
+    client=None,
 ) -> MonteCarlo:
     """Solve ``realisations`` seeded roughness realisations of ``case`` (its roughness must not be "none").
 
-    ``progress``, ``cancelled``, ``executor``, ``pending`` and ``effects`` are as for :func:`core.sweep.sweep`;
+    ``progress``, ``cancelled``, ``executor``, ``pending``, ``effects`` and ``client`` (a Dask
+    ``distributed.Client``) are as for :func:`core.sweep.sweep`;
     each effect's coupled DAF is kept per realisation (:attr:`MonteCarlo.dafs`).
     """
     if not isinstance(case, Case):
@@ -104,7 +106,8 @@ def monte_carlo(
         raise ValueError(f"seed + realisations − 1 = {case.seed + realisations - 1} exceeds 2³² − 1")
     seeds = np.arange(case.seed, case.seed + realisations)
     table = sweep({"seed": seeds}, case, tol=tol, max_iterations=max_iterations, progress=progress,
-                  cancelled=cancelled, executor=executor, pending=pending, effects=effects)  # fmt: skip
+                  cancelled=cancelled, executor=executor, pending=pending, effects=effects,
+                  client=client)  # fmt: skip
     dafs = {effect.label: table[daf_column(effect)] for effect in parse_effects(effects)}
     return MonteCarlo(case, table["seed"], table["std_error"], table["max_error"], table["converged"],
                       table["iterations"], table.complete, realisations, dafs)  # fmt: skip

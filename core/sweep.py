@@ -109,7 +109,7 @@ class SweepTable:
 
 SWEEPABLE = (*NONDIMENSIONAL, "seed")
 PHYSICAL_COLUMNS = ("speed_kmh", "vehicle_mass_t", "step_mm")  # added by the command line, in these units
-TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.2–1 s of solving
+TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.5–1 s of solving (benchmarks/bench_dask.py)
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,6 +211,8 @@ def sweep(
     executor: Executor | None = None,
     pending: int | None = None,
     effects=(),
+    client=None,
+    task_cases: int | None = None,
 ) -> SweepTable:
     """Solve every case of a grid with the iteration (falling back as :func:`core.simulate` does), in batches.
 
@@ -229,6 +231,12 @@ def sweep(
         process pool. The table is the same, row for row, as in-process.
     pending : int, optional; with an executor, at most this many tasks submitted and not yet
         done (default: all), so that a shared pool serves others between them.
+    client : distributed.Client, optional; runs the study as tasks on its Dask cluster (through
+        ``client.get_executor``), as for ``executor``: the same table, row for row. A task whose
+        worker dies is run again by Dask; the tasks still waiting are cancelled when the sweep stops,
+        is cancelled or is interrupted.
+    task_cases : int, optional; cases per task with an executor or client (default
+        :meth:`StudyGrid.task_size`, about 0.5–2 s of solving each)
     effects : sequence of ``KIND@X``, optional (see :func:`core.simulate`); each adds the columns
         ``KIND@X_daf``, the coupled response's dynamic amplification factor (NaN where it has none,
         as for acceleration), and ``KIND@X_peak``, its peak |coupled| in SI units
@@ -240,10 +248,22 @@ def sweep(
     effects = parse_effects(effects)
     for effect in effects:  # the swept parameters leave the bridge's geometry as it is
         effect.check(base.bridge())
-    if executor is None:
-        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects)
+    if executor is not None and client is not None:
+        raise ValueError("give an executor or a Dask client, not both")
+    if task_cases is not None:
+        task_cases = check_integer("task_cases", task_cases, 1, MAX_CASES)
+    if client is not None:
+        owned = client.get_executor(pure=False)  # tasks are not deduplicated by their arguments
+        try:
+            outputs, done = _distribute(grid, owned, tol, max_iterations, progress, cancelled, pending, effects,
+                                        task_cases)  # fmt: skip
+        finally:
+            owned.shutdown(wait=False)  # cancels whatever is still queued
+    elif executor is not None:
+        outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects,
+                                    task_cases)  # fmt: skip
     else:
-        outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects)
+        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects)
     rows = np.flatnonzero(done)
     columns = {name: grid.values(name, rows).astype(float) for name in NONDIMENSIONAL}
     columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
@@ -279,12 +299,12 @@ def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: in
     return outputs
 
 
-def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects=()):
+def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects=(), task_cases=None):
     """Submit the grid's rows as tasks, at most ``pending`` at a time, and gather their outputs in row order."""
     total = len(grid)
     outputs = _empty_outputs(total, effects)
     done = np.zeros(total, dtype=bool)
-    size = grid.task_size()
+    size = grid.task_size() if task_cases is None else task_cases
     tasks = [np.arange(start, min(start + size, total)) for start in range(0, total, size)]
     waiting: dict[Future, np.ndarray] = {}
     queue = iter(tasks)

@@ -31,6 +31,7 @@ from core.scenario import read_scenario
 from core.simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, UPDATES, simulate
 from core.vehicle_file import library_spec, read_vehicle
 from core.vehicles import VEHICLES
+from dashboard.cluster import study_client
 
 EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
 CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
@@ -98,6 +99,22 @@ def _add_effect_option(parser: argparse.ArgumentParser, adds: str) -> None:
                         help="a design effect at a section, repeatable: KIND is deflection, moment, shear, "
                         "acceleration or reaction, X the section in m from the entry (a support for a reaction), e.g. "
                         f"--effect moment@20 --effect reaction@0; {adds}")  # fmt: skip
+
+
+def _workers(text: str) -> int:
+    count = _integer(text)
+    if not 1 <= count <= 256:
+        raise argparse.ArgumentTypeError(f"{count} is out of range; expected 1 to 256 worker processes")
+    return count
+
+
+def _add_cluster_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--workers", type=_workers, default=None, metavar="N",
+                        help="solve the study on a Dask LocalCluster of N worker processes on this machine")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="solve the study on a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (started by "
+                        "`dask scheduler` and `dask worker`, dask-jobqueue, Kubernetes or SSH); without either "
+                        "option the study runs in this process")  # fmt: skip
 
 
 def _spans(text: str) -> tuple[float, ...]:
@@ -358,6 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--realisations", type=_realisations, default=1, metavar="N",
                      help="Monte Carlo: N roughness realisations, seeds S…S+N−1; prints the distribution of σ_ε "
                      "and max|ε|, and --csv writes one row per realisation [default: %(default)s]")  # fmt: skip
+    _add_cluster_options(run)
     run.add_argument(
         "--csv",
         type=Path,
@@ -385,6 +403,7 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--tol", type=_number, default=DEFAULT_TOL, help="iteration tolerance [default: %(default)g]")
     study.add_argument("--csv", type=Path, metavar="PATH", help="write the table (one row per case)")
     _add_effect_option(study, "the table gains KIND@X_daf (the coupled DAF) and KIND@X_peak (SI units)")
+    _add_cluster_options(study)
 
     figures = commands.add_parser(
         "figures",
@@ -403,6 +422,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_case_options(report)
     report.add_argument("--realisations", type=_realisations, default=1, metavar="N",
                         help="add a Monte Carlo section over N realisations [default: %(default)s]")  # fmt: skip
+    _add_cluster_options(report)
     report.add_argument("--title", default="VBI Explorer report", help="report title (shown as text)")
     report.add_argument("--notes", default="", help="notes to include (shown as text)")
     report.add_argument("--out", type=Path, required=True, metavar="PATH.html", help="where to write the report")
@@ -595,6 +615,7 @@ def _simulate(args) -> Result:
 def _report(args) -> int:
     from .report import render_report, write_report  # Bokeh is needed here only
 
+    refuse_cluster_without_study(args)
     result = _simulate(args)
     if not result.converged:
         print(f"vbi report: error: the coupling iteration {result.message}; no report written "
@@ -610,8 +631,9 @@ def _report(args) -> int:
         # the DAFs' distribution: of the effects asked for, else of the moment at the response point
         bridge = result.crossing.bridge
         effects = args.effect or ([f"moment@{result.crossing.response_point!r}"] if bridge.statics is not None else [])
-        study = monte_carlo(result.case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                            progress=_progress_bar(sys.stderr), effects=effects)  # fmt: skip
+        with study_client(args.workers, args.scheduler) as client:
+            study = monte_carlo(result.case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
+                                progress=_progress_bar(sys.stderr), effects=effects, client=client)  # fmt: skip
         studies.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
     html = render_report(result, title=args.title, notes=args.notes, command=command, studies=studies)
     write_report(args.out, html)
@@ -620,18 +642,28 @@ def _report(args) -> int:
 
 
 def _progress_bar(stream):
-    """A one-line progress bar for a terminal, or nothing when the output is piped."""
+    """A one-line progress bar for a terminal (cases done, rate and time left), or nothing when piped."""
     if not stream.isatty():
         return None
+    started = time.perf_counter()
 
     def show(done: int, total: int) -> None:
-        filled = round(30 * done / total)
-        stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} cases")
+        stream.write("\r" + progress_line(done, total, time.perf_counter() - started))
         if done == total:
             stream.write("\n")
         stream.flush()
 
     return show
+
+
+def progress_line(done: int, total: int, seconds: float) -> str:
+    """``[#####.....] 400/1000 cases, 210 cases/s, 3 s left``."""
+    filled = round(30 * done / total) if total else 30
+    line = f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} cases"
+    if done and seconds > 0:
+        rate = done / seconds
+        line += f", {rate:.3g} cases/s, {(total - done) / rate:.0f} s left "
+    return line
 
 
 def _sweep(args) -> int:
@@ -659,7 +691,9 @@ def _sweep(args) -> int:
     base = base.replace(**{name: float(column[0]) for name, column in physical.items()})
     started = time.perf_counter()
     # sweep() checks every value of every axis before it solves any case
-    table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr), effects=args.effect)
+    with study_client(args.workers, args.scheduler) as client:
+        table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr), effects=args.effect,
+                      client=client)  # fmt: skip
     seconds = time.perf_counter() - started
     if physical:  # a study in physical units tabulates them too; otherwise the contract's columns alone
         add_physical_columns(table, base)
@@ -740,7 +774,13 @@ def _figures(args) -> int:
     return 0
 
 
+def refuse_cluster_without_study(args) -> None:
+    if args.realisations == 1 and (args.workers is not None or args.scheduler is not None):
+        raise ValueError("--workers and --scheduler run studies: add --realisations N (N > 1), or use vbi sweep")
+
+
 def _run(args) -> int:
+    refuse_cluster_without_study(args)
     if args.realisations > 1:
         return _monte_carlo(args)
     result = _simulate(args)
@@ -760,8 +800,9 @@ def _monte_carlo(args) -> int:
     case = case_from_args(args)
     if args.method != "iterative":
         raise ValueError("--realisations runs the iterative solve; drop --method monolithic")
-    study = monte_carlo(case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                        progress=_progress_bar(sys.stderr), effects=args.effect)  # fmt: skip
+    with study_client(args.workers, args.scheduler) as client:
+        study = monte_carlo(case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
+                            progress=_progress_bar(sys.stderr), effects=args.effect, client=client)  # fmt: skip
     if args.csv is not None:
         columns = {"seed": study.seeds, "std_error": study.std_error, "max_error": study.max_error,
                    "converged": study.converged.astype(int), "iterations": study.iterations}  # fmt: skip

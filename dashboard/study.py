@@ -2,7 +2,8 @@
 
 A study's grid is checked on the event loop without building its cases; the solving goes to the
 server's heavy lane of worker processes (:mod:`dashboard.jobs`), one task at a time, watched by a
-thread, so the page stays live for everyone. A study reports progress, can be cancelled, and a
+thread, so the page stays live for everyone; or, when ``VBI_SCHEDULER`` names a Dask scheduler, to
+that cluster (:mod:`dashboard.cluster`), and the page says so. A study reports progress, can be cancelled, and a
 point clicked on its plot loads that case into the main view. The fixed values come from the
 main view's sliders when the study is run.
 """
@@ -22,8 +23,9 @@ from core.roughness import CLASSES
 from core.sweep import StudyGrid, interaction_map, parse_values, sweep
 
 from . import plots
+from .cluster import shared_scheduler
 from .jobs import HEAVY
-from .text import NOTICE_CSS, notice
+from .text import HINT_CSS, NOTICE_CSS, escape, notice
 
 CHOICES = {plots.PARAMETER_LABELS[name]: name for name in NONDIMENSIONAL}
 
@@ -45,13 +47,28 @@ class _Study(pn.viewable.Viewer):
         self._cancel_button = pn.widgets.Button(label="Cancel", width=100, disabled=True)
         self._run_button.on_click(lambda event: self.run())
         self._cancel_button.on_click(lambda event: self.cancel())
+        address = shared_scheduler().address
+        self._where = pn.pane.HTML(_where_html(f"Studies run on the Dask cluster at {address}." if address else ""),
+                                   sizing_mode="stretch_width", stylesheets=[HINT_CSS])  # fmt: skip
 
     # Subclasses give the grid and how to solve it.
     def _values(self) -> dict[str, np.ndarray]:
         raise NotImplementedError
 
-    def _solve(self, values, base, progress, cancelled, executor):
+    def _solve(self, values, base, progress, cancelled, engine: dict):
+        """Solve the study; ``engine`` holds the keyword arguments of :func:`core.sweep.sweep` that say where."""
         raise NotImplementedError
+
+    def _engine(self) -> dict:
+        """Where the study runs: on the Dask cluster that VBI_SCHEDULER names (every task at once), else one task
+        at a time in the server's heavy lane. Called from the study's thread: connecting may take seconds."""
+        scheduler = shared_scheduler()
+        client = scheduler.client()
+        note = scheduler.describe()
+        self._explorer.dispatch(lambda: setattr(self._where, "object", _where_html(note)))
+        if client is not None:
+            return {"client": client}
+        return {"executor": self._explorer.pool.lane(HEAVY), "pending": 1}
 
     def run(self, blocking: bool = False) -> None:
         """Start the study (watched from a thread unless ``blocking``)."""
@@ -69,7 +86,6 @@ class _Study(pn.viewable.Viewer):
         self._progress.param.update(value=0, max=max(total, 1), visible=True)
         self._run_button.disabled, self._cancel_button.disabled = True, False
         dispatch = self._explorer.dispatch
-        executor = self._explorer.pool.lane(HEAVY)
 
         def progress(done: int, total: int) -> None:
             dispatch(lambda: self._report_progress(done, total))
@@ -86,7 +102,7 @@ class _Study(pn.viewable.Viewer):
 
         def work():
             try:
-                outcome = self._solve(values, base, progress, self._cancel.is_set, executor)
+                outcome = self._solve(values, base, progress, self._cancel.is_set, self._engine())
             except Exception as error:  # a study must never break the session
                 dispatch(lambda failure=error: finish(None, failure))
             else:
@@ -115,9 +131,14 @@ class _Study(pn.viewable.Viewer):
             pn.Param(self.param, parameters=list(parameters), show_name=False, default_layout=pn.FlexBox,
                      widgets=widgets),
             pn.Row(self._run_button, self._cancel_button, self._progress, sizing_mode="stretch_width"),
+            self._where,
             self._message_view,
             sizing_mode="stretch_width",
         )
+
+
+def _where_html(note: str) -> str:
+    return f'<p class="vbi-hint vbi-where">{escape(note)}</p>' if note else ""
 
 
 def _complete(outcome) -> bool:
@@ -149,8 +170,8 @@ class FamilyStudy(_Study):
             raise ValueError("the horizontal axis and the family must be different parameters")
         return {self.x: parse_values(self.x, self.x_values), self.family: parse_values(self.family, self.family_values)}
 
-    def _solve(self, values, base, progress, cancelled, executor):
-        return sweep(values, base, progress=progress, cancelled=cancelled, executor=executor, pending=1)
+    def _solve(self, values, base, progress, cancelled, engine):
+        return sweep(values, base, progress=progress, cancelled=cancelled, **engine)
 
     @param.depends("outcome", "measure")
     def plot(self):
@@ -194,10 +215,10 @@ class MapStudy(_Study):
             raise ValueError("the two axes must be different parameters")
         return {self.x: parse_values(self.x, self.x_values), self.y: parse_values(self.y, self.y_values)}
 
-    def _solve(self, values, base, progress, cancelled, executor):
+    def _solve(self, values, base, progress, cancelled, engine):
         x_values, y_values = values[self.x], values[self.y]
         return interaction_map(self.x, x_values, self.y, y_values, base, progress=progress, cancelled=cancelled,
-                               executor=executor, pending=1)  # fmt: skip
+                               **engine)  # fmt: skip
 
     @param.depends("outcome")
     def plot(self):
@@ -231,9 +252,8 @@ class RoughnessStudy(_Study):
             raise ValueError("choose a roughness class A–H first: a smooth road has one realisation")
         return {"seed": np.arange(explorer.seed, explorer.seed + explorer.realisations)}
 
-    def _solve(self, values, base, progress, cancelled, executor):
-        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled, executor=executor,
-                           pending=1)  # fmt: skip
+    def _solve(self, values, base, progress, cancelled, engine):
+        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled, **engine)
 
     @param.depends("outcome")
     def plot(self):
