@@ -31,10 +31,19 @@ def connect(address: str, timeout: float = CONNECT_SECONDS):
     distributed = _distributed()
     _reachable(address, timeout)
     try:
-        return distributed.Client(address, timeout=timeout, set_as_default=False)
+        client = distributed.Client(address, timeout=timeout, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as error:
         reason = str(error).splitlines()[0] if str(error) else type(error).__name__
         raise SchedulerUnreachable(f"cannot reach the Dask scheduler at {address} ({reason[:160]})") from None
+    return _prepared(client)
+
+
+def _prepared(client):
+    """``client``, with every worker of its cluster (and every one that joins) set up to solve at full speed."""
+    from .dask_plugins import AllocatorSettings
+
+    client.register_plugin(AllocatorSettings())
+    return client
 
 
 def _reachable(address: str, timeout: float) -> None:
@@ -73,7 +82,7 @@ def study_client(workers: int | None = None, scheduler: str | None = None):
     distributed = _distributed()
     cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                        dashboard_address=None, silence_logs=logging.ERROR)  # fmt: skip
-    client = distributed.Client(cluster, set_as_default=False)
+    client = _prepared(distributed.Client(cluster, set_as_default=False))
     try:
         yield client
     finally:

@@ -123,3 +123,14 @@ def test_ctrl_c_cancels_and_leaves_no_csv(cluster, tmp_path):
         while any(client.processing().values()):
             assert time.monotonic() < deadline, client.processing()
             time.sleep(0.2)
+
+
+def test_connecting_sets_up_every_worker_to_solve_at_full_speed(cluster):
+    from dashboard.cluster import connect
+
+    client = connect(cluster.address)
+    try:
+        plugins = client.run(lambda dask_worker: sorted(dask_worker.plugins))
+    finally:
+        client.close()
+    assert len(plugins) == 2 and all("vbi-allocator-settings" in names for names in plugins.values())
