@@ -253,7 +253,11 @@ class RoughnessStudy(_Study):
         return {"seed": np.arange(explorer.seed, explorer.seed + explorer.realisations)}
 
     def _solve(self, values, base, progress, cancelled, engine):
-        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled, **engine)
+        # with the distribution of the DAF of the moment at the response point, where the bridge has one
+        crossing = base.crossing()
+        effects = [f"moment@{crossing.response_point!r}"] if crossing.bridge.statics is not None else []
+        return monte_carlo(base, len(values["seed"]), progress=progress, cancelled=cancelled, effects=effects,
+                           **engine)  # fmt: skip
 
     @param.depends("outcome")
     def plot(self):
@@ -270,6 +274,9 @@ class RoughnessStudy(_Study):
             f"{100 * stats['max_error_mean']:.2f} %. σ_ε exceeds 5 % in {100 * stats['fraction_important']:.0f} % "
             "of realisations."
         )
+        for label, row in study.daf_statistics().items():
+            text += (f" DAF of the {label.replace('@', ' at x = ')} m: mean **{row['mean']:.3f}**, 5–95 % "
+                     f"{row['p5']:.3f}–{row['p95']:.3f}.")  # fmt: skip
         return pn.Column(pn.pane.Markdown(text), pn.pane.HoloViews(plots.distribution(study)),
                          sizing_mode="stretch_width")  # fmt: skip
 

@@ -71,8 +71,12 @@ def test_the_monte_carlo_study_runs_on_the_case_and_its_roughness(app):
     expected = [simulate(Case(kappa=0.16, roughness="B", seed=s)).std_error for s in range(3, 8)]
     assert outcome.std_error == pytest.approx(expected, rel=1e-9)
     assert "5 realisations" in study.plot().objects[0].object
+    dafs = [simulate(Case(kappa=0.16, roughness="B", seed=s), effects=["moment@20.0"]).effect("moment@20.0").daf()
+            for s in range(3, 8)]  # fmt: skip
+    assert f"DAF of the moment at x = 20.0 m: mean **{np.mean(dafs):.3f}**" in study.plot().objects[0].object
     page = app.report_html()
     assert "Monte Carlo over 5 roughness realisations" in page and "--realisations 5" in page
+    assert "Coupled DAF over 5 roughness realisations" in page
 
 
 def test_the_monte_carlo_study_needs_a_rough_road(app):
