@@ -670,14 +670,14 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         return pn.pane.Markdown(NOTES.get(self.bridge_preset, ""), styles={"font-size": "0.85em"})
 
     def _show_vehicle(self):
-        """Redraw the vehicle card, only when the vehicle differs: most slider moves leave it alone; and
-        say what bridge was solved, in metres (proportions times L)."""
+        """Redraw the vehicle card (its drawing only when the vehicle differs; its table carries the peak wheel
+        loads of the result); and say what bridge was solved, in metres (proportions times L)."""
         bridge = f'<p class="vbi-hint">Solved: {escape(self.result.crossing.bridge.name)}.</p>'
         if bridge != self._bridge_text.object:
             self._bridge_text.object = bridge
         vehicle = self.result.crossing.vehicle
         drawing = vehicle_svg(vehicle)
-        text = vehicle_table(vehicle, vehicle_modes(vehicle))
+        text = vehicle_table(vehicle, vehicle_modes(vehicle), self.result.wheel_loads())
         if drawing != self._vehicle_drawing.object:
             self._vehicle_drawing.object = drawing
         if text != self._vehicle_text.object:

@@ -33,15 +33,22 @@ def vehicle_svg(vehicle, width: int = 340, height: int = 90) -> str:
     return "".join(parts)
 
 
-def vehicle_table(vehicle, modes) -> str:
-    """HTML: the vehicle's name, total weight, axle positions and loads, and its modes on rigid ground."""
-    rows = "".join(f"<tr><td>{i + 1}</td><td>{x:.2f}</td><td>{p / 1000:.1f}</td></tr>" for i, (x, p) in
-                   enumerate(zip(vehicle.axle_offsets, vehicle.static_loads, strict=True)))  # fmt: skip
+def vehicle_table(vehicle, modes, peaks=None) -> str:
+    """HTML: the vehicle's name, total weight, axle positions and loads, and its modes on rigid ground; with
+    ``peaks`` (:meth:`core.results.Result.wheel_loads`), each axle's peak coupled load and its ratio to the static."""
+    peaks = peaks or [None] * vehicle.wheels
+    rows = "".join(
+        f"<tr><td>{i + 1}</td><td>{x:.2f}</td><td>{p / 1000:.1f}</td>"
+        + ("" if peak is None else f"<td>{peak['peak_coupled_kN']:.1f} (×{peak['ratio_coupled']:.3f})</td>")
+        + "</tr>"
+        for i, (x, p, peak) in enumerate(zip(vehicle.axle_offsets, vehicle.static_loads, peaks, strict=True))
+    )
     listed = ", ".join(
         f"{m.frequency / (2 * np.pi):.2f} Hz (ζ {m.damping_ratio:.3f}, {100 * m.mass_share:.0f} % of mass)"
         for m in modes
     )
+    peak_header = "" if peaks[0] is None else "<th>peak coupled load (kN)</th>"
     return (f"<p><b>{html.escape(vehicle.name)}</b>, scaled to the case. Weight <b>{vehicle.weight / 1000:.1f} kN</b>. "
             f"Modes on rigid ground: {listed}.</p>"
-            '<table class="vbi-axles"><thead><tr><th>axle</th><th>position (m)</th><th>static load (kN)</th></tr>'
-            f"</thead><tbody>{rows}</tbody></table>")  # fmt: skip
+            '<table class="vbi-axles"><thead><tr><th>axle</th><th>position (m)</th><th>static load (kN)</th>'
+            f"{peak_header}</tr></thead><tbody>{rows}</tbody></table>")  # fmt: skip

@@ -24,6 +24,8 @@ def test_picking_a_vehicle_solves_it_and_draws_its_axles(app, kind, wheels):
     assert app.result.std_error == pytest.approx(simulate(Case(vehicle=kind)).std_error, rel=1e-12)
     assert vehicle_svg(app.result.crossing.vehicle).count("<circle") == wheels
     assert f"{app.result.crossing.vehicle.weight / 1000:.1f} kN" in app._vehicle_text.object
+    last = app.result.wheel_loads()[-1]
+    assert f"{last['peak_coupled_kN']:.1f} (×{last['ratio_coupled']:.3f})" in app._vehicle_text.object
 
 
 def test_continuous_spans_are_solved_with_the_response_at_midspan_of_the_longest(app):
