@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .statics import listed
+
 KINDS = ("deflection", "moment", "shear", "acceleration", "reaction")
 UNITS = {"deflection": "m", "moment": "N·m", "shear": "N", "acceleration": "m/s²", "reaction": "N"}
 SIGNS = {
@@ -89,12 +91,9 @@ class Effect:
                 f"effect {self.label}: the bridge ({bridge.name}) comes from a modes file and has no stiffness "
                 f"model, so its {self.kind} cannot be computed; deflection and acceleration can"
             )
-        if self.kind == "reaction":
-            supports = statics.supports
-            if statics.support_index(self.x) is None:
-                listed = ", ".join(f"{s:g}" for s in supports)
-                raise ValueError(f"effect {self.label}: x = {self.x:g} m is not a support; the supports are at "
-                                 f"{listed} m")  # fmt: skip
+        if self.kind == "reaction" and statics.support_index(self.x) is None:
+            raise ValueError(f"effect {self.label}: x = {self.x:g} m is not a support; the supports are at "
+                             f"{listed(statics.supports)} m")  # fmt: skip
 
 
 def parse_effects(effects) -> tuple[Effect, ...]:
@@ -196,60 +195,88 @@ def _quadrature(supports, x: float) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(points), np.concatenate(all_weights)
 
 
-class SectionEffect:
-    """One effect on one bridge, ready to evaluate histories (its modes' weights computed once)."""
+def method_of(bridge, kind: str) -> str:
+    """How an effect of ``kind`` is computed on ``bridge``, in words."""
+    modes = bridge.modes
+    counted = f"{modes} mode{'s' * (modes != 1)}"
+    if kind != "acceleration" and bridge.statics is not None:
+        return f"mode acceleration: exact static influence line + {counted}"
+    return f"modal sum of {counted}" + ("" if kind == "acceleration" else ", no stiffness model")
 
-    def __init__(self, bridge, effect: Effect):
-        effect.check(bridge)
-        self.bridge, self.effect = bridge, effect
-        self.weights = modal_weights(bridge, effect.kind, effect.x)[0]
-        self.by_mode_acceleration = effect.kind != "acceleration" and bridge.statics is not None
+
+class SectionEffects:
+    """One kind of effect at sections (S,) of a bridge, ready to evaluate histories of shape (S, n): the
+    modes' weights (S, modes) are computed once. A single effect is one section (:class:`SectionEffect`)."""
+
+    def __init__(self, bridge, kind: str, sections, quadrature=None):
+        self.bridge, self.kind = bridge, kind
+        self.sections = np.atleast_1d(np.asarray(sections, dtype=float))
+        self.weights = modal_weights(bridge, kind, self.sections, quadrature)
+        self.by_mode_acceleration = kind != "acceleration" and bridge.statics is not None
 
     @property
     def method(self) -> str:
-        modes = self.bridge.modes
-        counted = f"{modes} mode{'s' * (modes != 1)}"
-        if self.by_mode_acceleration:
-            return f"mode acceleration: exact static influence line + {counted}"
-        return f"modal sum of {counted}" + ("" if self.effect.kind == "acceleration" else ", no stiffness model")
+        return method_of(self.bridge, self.kind)
 
     def influence(self, positions) -> np.ndarray | None:
-        """I_E(x, x_l) for wheels at ``positions`` (W, n); None where the effect has no static term."""
+        """I_E(x_s, x_l) (S, W, n) for wheels at ``positions`` (W, n); None where there is no static term."""
         if not self.by_mode_acceleration:
             return None
-        return self.bridge.statics.influence(self.effect.kind, self.effect.x, positions)
+        statics = self.bridge.statics
+        if self.kind == "reaction":  # one support at a time
+            return np.stack([statics.influence("reaction", float(x), positions) for x in self.sections])
+        return statics.influence(self.kind, self.sections, positions)
 
     def history(self, positions, loads, forces, q, q_rate, influence=None) -> np.ndarray:
-        """The effect under wheel ``loads`` at ``positions`` (W, n), given the modal forces g_n,
+        """The effect (S, n) under wheel ``loads`` at ``positions`` (W, n), given the modal forces g_n,
         coordinates q_n and rates q̇_n (modes, n) they produce (and, to save its cost, the influence)."""
         bridge, omega = self.bridge, self.bridge.frequencies[:, None]
-        if self.effect.kind == "acceleration":
+        if self.kind == "acceleration":
             return self.weights @ (forces - 2 * bridge.damping[:, None] * omega * q_rate - omega**2 * q)
         if not self.by_mode_acceleration:
             return self.weights @ q
         influence = self.influence(positions) if influence is None else influence
-        return np.sum(influence * loads, axis=0) + self.weights @ (q - forces / omega**2)
+        return np.einsum("swk,wk->sk", influence, loads) + self.weights @ (q - forces / omega**2)
 
     def quasi_static(self, positions, static_loads, influence=None) -> np.ndarray:
-        """The static effect of the static loads (W,) where they stand (α → 0): zero for acceleration."""
-        if self.effect.kind == "acceleration":
-            return np.zeros(positions.shape[-1])
-        loads = np.asarray(static_loads, dtype=float)[:, None]
+        """The static effect (S, n) of the static loads (W,) where they stand (α → 0): zero for acceleration."""
+        loads = np.asarray(static_loads, dtype=float)
+        if self.kind == "acceleration":
+            return np.zeros((len(self.sections), positions.shape[-1]))
         if not self.by_mode_acceleration:
             bridge = self.bridge
             flexibility = self.weights / (bridge.modal_masses * bridge.frequencies**2)
-            return np.einsum("n,nwk,w->k", flexibility, bridge.shape(positions), loads[:, 0])
+            return np.einsum("sn,nwk,w->sk", flexibility, bridge.shape(positions), loads)
         influence = self.influence(positions) if influence is None else influence
-        return np.sum(influence * loads, axis=0)
+        return np.einsum("swk,w->sk", influence, loads)
+
+    def histories(self, positions, loads: dict, states: dict, static_loads, on=slice(None)) -> dict:
+        """The four histories (each (S, n), kept from ``on``), from the wheels' ``positions`` (W, n), the
+        ``loads`` (W, n) of each of "coupled", "initial" and "constant_force", and the modal (g, q, q̇) they
+        produce."""
+        influence = self.influence(positions)
+        each = {name: self.history(positions, loads[name], *states[name], influence=influence)[:, on]
+                for name in ("coupled", "initial", "constant_force")}  # fmt: skip
+        each["quasi_static"] = self.quasi_static(positions, static_loads, influence)[:, on]
+        return each
+
+
+class SectionEffect:
+    """One effect at one section: :class:`SectionEffects` of one section, checked, with 1-D histories."""
+
+    def __init__(self, bridge, effect: Effect):
+        effect.check(bridge)
+        self.effect = effect
+        self._one = SectionEffects(bridge, effect.kind, [effect.x])
+        self.weights = self._one.weights[0]
+        self.method = self._one.method
+
+    def history(self, positions, loads, forces, q, q_rate) -> np.ndarray:
+        return self._one.history(positions, loads, forces, q, q_rate)[0]
 
     def histories(self, positions, loads: dict, states: dict, static_loads, on=slice(None)) -> EffectHistory:
-        """The four histories, from the wheels' ``positions`` (W, n), the ``loads`` (W, n) of each of
-        "coupled", "initial" and "constant_force", and the modal (g, q, q̇) they produce; kept from ``on``."""
-        influence = self.influence(positions)
-        each = {name: self.history(positions, loads[name], *states[name], influence=influence)[on]
-                for name in ("coupled", "initial", "constant_force")}  # fmt: skip
-        each["quasi_static"] = self.quasi_static(positions, static_loads, influence)[on]
-        return EffectHistory(self.effect, method=self.method, **each)
+        each = self._one.histories(positions, loads, states, static_loads, on)
+        return EffectHistory(self.effect, method=self.method, **{name: values[0] for name, values in each.items()})
 
 
 class Replay:
@@ -334,41 +361,20 @@ class DeckEffects:
 
 def deck_effects(result, sections: int = ENVELOPE_SECTIONS) -> DeckEffects:
     """Envelopes of every effect along the deck of a finished result (see :class:`DeckEffects`): every
-    section at once, as :class:`SectionEffect` computes one."""
+    section at once, by :class:`SectionEffects`."""
     replay = Replay(result)
     bridge, vehicle = result.crossing.bridge, result.crossing.vehicle
     places = np.unique(np.concatenate([np.linspace(0.0, bridge.span, sections), bridge.supports]))
     kinds = ENVELOPE_KINDS if bridge.statics is not None else ("deflection", "acceleration")
-    on = slice(replay.entry, None)
-    omega, damping = bridge.frequencies[:, None], bridge.damping[:, None]
-    positions = replay.positions[:, on]
-    highest, lowest, methods = {}, {}, {}
     quadrature = section_quadrature(bridge, places) if bridge.statics is not None else None
+    on = slice(replay.entry, None)
+    highest, lowest, methods = {}, {}, {}
     for kind in kinds:
-        weights = modal_weights(bridge, kind, places, quadrature)  # (S, modes)
-        accelerated = kind != "acceleration" and bridge.statics is not None
-        influence = bridge.statics.influence(kind, places, positions) if accelerated else None  # (S, W, n)
-        histories = {}
-        for name in ("coupled", "initial", "constant_force"):
-            forces, q, q_rate = (part[:, on] for part in replay.states[name])
-            if kind == "acceleration":
-                histories[name] = weights @ (forces - 2 * damping * omega * q_rate - omega**2 * q)
-            elif not accelerated:
-                histories[name] = weights @ q
-            else:
-                static = np.einsum("swk,wk->sk", influence, replay.loads[name][:, on])
-                histories[name] = static + weights @ (q - forces / omega**2)
-        if kind == "acceleration":
-            histories["quasi_static"] = np.zeros_like(histories["coupled"])
-        elif accelerated:
-            histories["quasi_static"] = np.einsum("swk,w->sk", influence, vehicle.static_loads)
-        else:
-            flexibility = weights / (bridge.modal_masses * bridge.frequencies**2)
-            histories["quasi_static"] = np.einsum("sn,nwk,w->sk", flexibility, bridge.shape(positions),
-                                                  vehicle.static_loads)  # fmt: skip
+        along = SectionEffects(bridge, kind, places, quadrature)
+        histories = along.histories(replay.positions, replay.loads, replay.states, vehicle.static_loads, on)
         highest[kind] = {name: values.max(axis=1) for name, values in histories.items()}
         lowest[kind] = {name: values.min(axis=1) for name, values in histories.items()}
-        methods[kind] = SectionEffect(bridge, Effect(kind, float(places[0]), kind)).method
+        methods[kind] = along.method
     reactions = ()
     if bridge.statics is not None:
         reactions = tuple(replay.effect(Effect("reaction", s, f"reaction@{s:g}")) for s in bridge.statics.supports)

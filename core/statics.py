@@ -64,7 +64,7 @@ class BeamStatics:
         if kind == "reaction":
             index = self.support_index(x)
             if index is None:
-                raise ValueError(f"x = {x:g} m is not a support; the supports are at {_listed(self.supports)} m")
+                raise ValueError(f"x = {x:g} m is not a support; the supports are at {listed(self.supports)} m")
             return np.where(on, self._reaction(index, a_on), 0.0)
         sections = np.asarray(x, dtype=float)
         x_full = sections.reshape(sections.shape + (1,) * a.ndim)
@@ -115,5 +115,6 @@ def _simple_deflection(x, a, length: float, rigidity: float) -> np.ndarray:
     return beyond * near * (length**2 - beyond**2 - near**2) / (6 * rigidity * length)
 
 
-def _listed(values) -> str:
+def listed(values) -> str:
+    """Positions in metres as "0, 12, 28, 40"."""
     return ", ".join(f"{v:g}" for v in values)

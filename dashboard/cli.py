@@ -32,6 +32,7 @@ from core.simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, UPDATES,
 from core.vehicle_file import library_spec, read_vehicle
 from core.vehicles import VEHICLES
 from dashboard.cluster import study_client
+from dashboard.text import daf_text
 
 EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
 CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
@@ -565,9 +566,6 @@ def format_wheel_loads(result: Result) -> list[str]:
             f"on the rigid road (×{row['ratio_initial']:.3f})" for row in result.wheel_loads()]  # fmt: skip
 
 
-def _daf(value) -> str:
-    return "—" if value is None else f"{value:.3f}"
-
 
 def format_effects(result: Result) -> list[str]:
     """One line per effect (peak coupled and quasi-static, DAFs), and what the codes allow, for comparison."""
@@ -577,8 +575,8 @@ def format_effects(result: Result) -> list[str]:
         lines.append(
             f"{'Effects' if not lines else '':11s}{effect.label} ({effect.unit}): peak coupled "
             f"{history.peak('coupled'):.4g}, quasi-static {history.peak('quasi_static'):.4g}; DAF "
-            f"{_daf(history.daf())} (initial loads {_daf(history.daf('initial'))}, constant force "
-            f"{_daf(history.daf('constant_force'))}); {history.method}"
+            f"{daf_text(history.daf())} (initial loads {daf_text(history.daf('initial'))}, constant force "
+            f"{daf_text(history.daf('constant_force'))}); {history.method}"
         )
     comparison = result.code_comparison()
     if comparison is not None:

@@ -16,6 +16,7 @@ from core.codes import allowances
 from core.effects import Effect
 
 from .live import COLORS, FONTS, _figure, _legend, _style
+from .text import daf_text
 
 KINDS = {"bending moment": "moment", "shear force": "shear", "deflection": "deflection",
          "acceleration": "acceleration"}  # fmt: skip
@@ -26,14 +27,11 @@ TITLES = {"moment": "Bending moment (sagging +)", "shear": "Shear force V = dM/d
           "Deflection (downward +)", "acceleration": "Deck acceleration (downward +)"}  # fmt: skip
 
 
-def _daf(value) -> str:
-    return "—" if value is None else f"{value:.3f}"
-
 
 def brief(deck, x: float) -> str:
     """One line for beside the gauge: the DAFs at the section nearest ``x``."""
     index = deck.nearest(x)
-    parts = [f"{kind} {_daf(deck.daf(kind, index))}" for kind in deck.kinds if kind != "acceleration"]
+    parts = [f"{kind} {daf_text(deck.daf(kind, index))}" for kind in deck.kinds if kind != "acceleration"]
     section = float(deck.sections[index])
     return (f'<div class="vbi-daf"><b>DAF at x = {section:.1f} m</b> (coupled ÷ quasi-static): '
             f"{html.escape(', '.join(parts))}</div>")  # fmt: skip
@@ -57,14 +55,15 @@ def table(deck, x: float, result) -> str:
                      [history.daf(name) for name in ("coupled", "initial", "constant_force")]))  # fmt: skip
     body = "".join(
         f"<tr><td>{html.escape(label)}</td><td>{peaks[0]:.4g}</td><td>{peaks[1]:.4g}</td>"
-        + "".join(f"<td>{_daf(value)}</td>" for value in dafs) + "</tr>"
+        + "".join(f"<td>{daf_text(value)}</td>" for value in dafs) + "</tr>"
         for label, peaks, dafs in rows
     )
     wheels = "".join(
         f"<tr><td>axle {row['axle']}</td><td>{row['static_kN']:.1f}</td><td>{row['peak_coupled_kN']:.1f}</td>"
         f"<td>{row['ratio_coupled']:.3f}</td></tr>" for row in result.wheel_loads()
     )
-    effects = [Effect(kind, section, f"{kind}@{section:g}") for kind in ("moment",) if kind in deck.kinds]
+    # EN 1991-2's fatigue factor depends on the section only; a bridge without moments has no such row
+    effects = [Effect("moment", section, f"moment@{section:g}")] if "moment" in deck.kinds else []
     codes = allowances(result.crossing.vehicle.wheels, effects, result.crossing.bridge.span)
     allowed = "".join(f"<tr><td>{html.escape(row['code'])} {html.escape(row['clause'])}</td>"
                       f"<td>{html.escape(row['applies_to'])}</td><td>{row['factor']:.2f}</td></tr>"
@@ -95,7 +94,7 @@ def requested_table(result) -> str:
         factor, unit = UNITS[history.effect.kind]
         cells = [f"{history.peak(name) * factor:.4g}" for name in ("coupled", "initial", "constant_force",
                                                                      "quasi_static")]  # fmt: skip
-        cells += [_daf(history.daf(name)) for name in ("coupled", "initial", "constant_force")]
+        cells += [daf_text(history.daf(name)) for name in ("coupled", "initial", "constant_force")]
         rows.append(f"<tr><td>{html.escape(history.effect.label)} ({unit})</td>"
                     + "".join(f"<td>{cell}</td>" for cell in cells) + f"<td>{html.escape(history.method)}</td></tr>")
     return ('<table class="vbi-requested"><caption>The effects asked for</caption><thead><tr><th>effect</th>'

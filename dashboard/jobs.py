@@ -136,7 +136,7 @@ class InlinePool:
         pass
 
 
-def lane_for(case, method: str, tol: float | None = None) -> str:
+def lane_for(case, method: str) -> str:
     """The fast lane for cases estimated small, the heavy one otherwise (raises ValueError over the budget)."""
     estimate = budget.check(budget.cost(case.crossing(), method))
     return FAST if estimate.bytes <= FAST_LANE_BYTES else HEAVY
@@ -156,7 +156,8 @@ class LatestSolve:
     def __init__(self, pool, cache: ResultCache, dispatch: Callable, deliver: Callable, busy: Callable,
                  task: Callable = tasks.solve, lane: Callable | None = None):  # fmt: skip
         self._pool, self._cache, self._dispatch = pool, cache, dispatch
-        self._task, self._lane = task, lane if lane is not None else lane_for
+        self._task = task
+        self._lane = lane if lane is not None else (lambda case, method, tol: lane_for(case, method))
         self._deliver, self._busy = deliver, busy
         self._waiting = None  # (sequence, key) of the newest request not yet started
         self._running = False

@@ -18,6 +18,11 @@ def shorten(text, limit: int = LIMIT) -> str:
     return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
+def daf_text(value) -> str:
+    """A dynamic amplification factor to three decimals, or "—" where there is none."""
+    return "—" if value is None else f"{value:.3f}"
+
+
 def escape(text, limit: int | None = None) -> str:
     """``text`` as HTML text: markup characters escaped, optionally shortened first."""
     return html.escape(shorten(text, limit) if limit else str(text), quote=True)
