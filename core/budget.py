@@ -4,19 +4,24 @@ A case is refused up front, with the cause and the way out, when its estimated p
 exceeds the budget. The estimate is linear in the samples, as the solvers are: per time sample
 about 256 + 220·modes + 90·wheels² bytes (the grid's mode shapes under each wheel, the modal
 filters' spectra, the vehicle's wheel-to-wheel filters), plus 480·wheels for the Anderson
-history, and for the monolithic route 24·states for its state history and 32 MB for its chunk
-of step matrices. The coefficients were fitted to peak RSS measured on every route.
+history or 8·(122·wheels + 40) for GMRES's Krylov vectors (core.coupling.KRYLOV_VECTORS of them), and
+for the monolithic route 24·states for its state history and 32 MB for its chunk of step
+matrices. The coefficients were fitted to peak RSS measured on every route.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .coupling import KRYLOV_VECTORS
+
 MEMORY_BUDGET = 2**30  # bytes over the interpreter's baseline, per solve
 _PER_SAMPLE = 256
 _PER_MODE = 220
 _PER_WHEEL_PAIR = 90
 _PER_WHEEL_ANDERSON = 480
+_PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS)  # the basis (deflection and rate), each pass's loads
+_GMRES = 8 * KRYLOV_VECTORS  # each pass's deflection at the response point
 _MONOLITHIC = 32 * 2**20  # a chunk of step matrices and its temporaries (core.coupling.CHUNK_BYTES)
 _PER_STATE = 24  # the monolithic route's state history, per sample and state
 
@@ -48,16 +53,18 @@ class Cost:
 def cost(crossing, method: str = "iterative", update: str = "auto", time_step: float | None = None) -> Cost:
     """The estimated cost of solving ``crossing`` (a :class:`core.crossing.Crossing`) by ``method``.
 
-    The default update, "auto", may fall back to Anderson's update and then to the monolithic
-    route with the iteration's grid still held, so its estimate covers all three.
+    The default update, "auto", may fall back from GMRES to the monolithic route with the
+    iteration's grid still held, so its estimate covers both.
     """
     samples = crossing.sample_count(time_step) + crossing.approach_samples(time_step)
     modes, wheels = crossing.bridge.modes, crossing.vehicle.wheels
     states = 2 * (modes + crossing.vehicle.mass.shape[0])
     per_sample = _PER_SAMPLE + _PER_MODE * modes + _PER_WHEEL_PAIR * wheels**2
-    anderson = method == "iterative" and update in ("anderson", "auto")
+    anderson = method == "iterative" and update == "anderson"
+    gmres = method == "iterative" and update in ("gmres", "auto")
     monolithic = method == "monolithic" or update == "auto"
     per_sample += _PER_WHEEL_ANDERSON * wheels if anderson else 0
+    per_sample += _PER_WHEEL_GMRES * wheels + _GMRES if gmres else 0
     per_sample += _PER_STATE * states if monolithic else 0
     return Cost(samples, modes, wheels, states, samples * per_sample + (_MONOLITHIC if monolithic else 0))
 

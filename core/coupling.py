@@ -4,6 +4,10 @@
   deflected surface, recompute the deflection under its wheels, and relax
   towards the fixed point (plain averaging as in the paper, or Anderson
   acceleration of it).
+* :func:`solve_gmres` finds the same fixed point with the same passes (each one
+  drives the vehicle over a deflected surface and recomputes the deflection), but
+  combines them by GMRES, the Krylov method that minimises the residual: the
+  coupled problem is linear, so this needs the fewest passes of the three.
 * :func:`solve_monolithic` integrates bridge modes and vehicle as one linear
   time-varying ODE system with the two-stage Gauss–Legendre method (order 4).
 
@@ -18,7 +22,7 @@ import numpy as np
 
 from .crossing import Grid
 
-UPDATES = ("auto", "average", "anderson")
+UPDATES = ("auto", "gmres", "average", "anderson")
 _DIVERGED = 1e8  # relative residual taken as divergence
 
 
@@ -35,7 +39,7 @@ class CoupledSolution:
     iterations : int, coupling iterations taken (0 for a direct solve)
     residuals : tuple of float, the relative residual after each iteration (see :func:`iterate`)
     message : str
-    route : str, what produced the result: "average", "anderson" or "monolithic"
+    route : str, what produced the result: "gmres", "average", "anderson" or "monolithic"
     """
 
     loads: np.ndarray
@@ -48,30 +52,23 @@ class CoupledSolution:
     route: str = "average"
 
 
-def couple(grid: Grid, tol: float, max_iterations: int, update: str = "auto") -> list[CoupledSolution]:
-    """The coupled solution of every case of ``grid`` by the iteration, falling back when it fails.
+def couple(grid: Grid, tol: float, max_iterations: int, update: str = "auto", initial=None) -> list[CoupledSolution]:
+    """The coupled solution of every case of ``grid`` by iteration, falling back when it fails.
 
-    ``update`` "average" or "anderson" runs that scheme alone (see :func:`iterate`). "auto" runs the
-    paper's average; cases it does not converge (diverged, or still above ``tol`` after
-    ``max_iterations``) are solved again with Anderson's update, and those that still fail by the
-    monolithic route. Each solution says which route produced it. (A residual that grows is no sign
-    of divergence on its own: on slow crossings it rises to about 1 and stays there for tens of
-    iterations while the correction travels along the crossing, then falls.)
+    ``update`` "gmres", "average" or "anderson" runs that scheme alone (see :func:`solve_gmres` and
+    :func:`iterate`). "auto" runs GMRES; cases it does not converge within ``max_iterations`` are
+    solved by the monolithic route. Each solution says which route produced it. ``initial``, the
+    (deflection, rate, response-point deflection) under the initial loads, saves recomputing it.
     """
-    if update != "auto":
-        return iterate(grid, tol, max_iterations, update)
-    solutions = iterate(grid, tol, max_iterations, "average")
-    failed = [i for i, solution in enumerate(solutions) if not solution.converged]
-    if failed:
-        retried = iterate(grid.take(np.array(failed)), tol, max_iterations, "anderson")
-        for i, solution in zip(failed, retried, strict=True):
-            first = solutions[i]
-            if solution.converged:
-                solutions[i] = _after(solution, first, f"the paper's average {first.message}; Anderson's update")
-            else:
-                direct = solve_monolithic(grid.take(np.array([i])))[0]
-                solutions[i] = _after(direct, first, f"the paper's average {first.message} and Anderson's update "
-                                      f"{solution.message}; the monolithic route")  # fmt: skip
+    if update in ("average", "anderson"):
+        return iterate(grid, tol, max_iterations, update, initial)
+    solutions = solve_gmres(grid, tol, max_iterations, initial)
+    if update == "gmres":
+        return solutions
+    for i, first in enumerate(solutions):
+        if not first.converged:
+            direct = solve_monolithic(grid.take(np.array([i])))[0]
+            solutions[i] = _after(direct, first, f"GMRES {first.message}; the monolithic route")
     return solutions
 
 
@@ -82,7 +79,7 @@ def _after(solution: CoupledSolution, first: CoupledSolution, story: str) -> Cou
                            f"{story} {solution.message}", solution.route)  # fmt: skip
 
 
-def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average") -> list[CoupledSolution]:
+def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average", initial=None) -> list[CoupledSolution]:
     """The paper's iterative scheme on every case of ``grid``, together.
 
     Parameters
@@ -98,10 +95,12 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
         that average over the last few iterates (it reduces to the average when
         the history is empty), usually several times fewer iterations.
 
-    A case leaves the batch when it converges or diverges; the others go on.
+    A case leaves the batch when it converges or diverges; the others go on. ``initial`` is as
+    for :func:`couple`.
     """
     count = len(grid)
-    deflection, rate, _ = grid.bridge_response(grid.initial_loads)
+    deflection, rate, _ = grid.bridge_response(grid.initial_loads) if initial is None else initial
+    deflection, rate = deflection.copy(), rate.copy()
     histories = [_AndersonHistory(_ANDERSON_DEPTH) for _ in range(count)] if update == "anderson" else None
     residuals: list[list[float]] = [[] for _ in range(count)]
     messages = [""] * count
@@ -143,6 +142,135 @@ def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average"
     route = "anderson" if update == "anderson" else "average"
     return [CoupledSolution(loads[i], at_point[i], under[i], bool(converged[i]), len(residuals[i]),
                             tuple(residuals[i]), messages[i], route) for i in range(count)]  # fmt: skip
+
+
+KRYLOV_VECTORS = 40  # kept before GMRES restarts: memory is (KRYLOV_VECTORS + 1) × 2 × wheels per sample
+
+
+def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> list[CoupledSolution]:
+    """The coupled solution of every case of ``grid`` by GMRES on the paper's fixed point, together.
+
+    The unknowns are the deflection Y under the wheels and its rate. A pass of the paper's scheme,
+    Ŷ = G(Y), drives the vehicle over the surface lowered by Y and computes the bridge's deflection
+    under the loads; G is affine, G(Y) = G(0) − B V Y, so the fixed point solves (I + B V) Y = G(0).
+    GMRES starts from the paper's first iterate, the uncoupled deflection G(0), and each iteration
+    costs one pass. The residual recorded is the paper's, ½ max|G(Y_j) − Y_j| / max|Y_j|, at each
+    iterate, and the iteration stops when it falls below ``tol``; ``max_iterations`` caps the passes.
+    The loads and the deflection at the response point follow from the passes already made, by
+    linearity, so a converged solve makes no pass beyond them.
+    """
+    count = len(grid)
+    under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
+    # The rate is weighed by 1/ω₁ so that both halves of the unknown are deflections.
+    weight = np.array([1 / c.bridge.frequencies.min() for c in grid.crossings])[:, None, None]
+    shape = under.shape
+    size = under[0].size
+    fixed_start = np.concatenate([under.reshape(count, -1), (weight * under_rate).reshape(count, -1)], axis=1)
+
+    def operator(sub, vectors, weights):
+        """(I + B V) v, with the loads' departure V v and the point deflection of B V v."""
+        deflection = vectors[:, :size].reshape(len(vectors), *shape[1:])
+        rate = vectors[:, size:].reshape(deflection.shape) / weights
+        departure = sub.road_loads.dynamic(deflection, rate)
+        response, response_rate, point = sub.bridge_response(departure)
+        image = vectors + np.concatenate([response.reshape(len(vectors), -1),
+                                          (weights * response_rate).reshape(len(vectors), -1)], axis=1)  # fmt: skip
+        return image, departure, point
+
+    restart = max(1, min(KRYLOV_VECTORS, max_iterations))
+    solution = fixed_start.copy()  # x₀ = G(0), the uncoupled deflection
+    image, departure, point = operator(grid, solution, weight)
+    residual_vector = fixed_start - image  # G(x₀) − x₀
+    outputs = {"departure": departure, "point": point}  # of the current start x₀: V x₀ and (B V x₀) at the point
+    results: list[CoupledSolution | None] = [None] * count
+    histories: list[list[float]] = [[] for _ in range(count)]
+    active, sub = np.arange(count), grid
+    passes, restarted = 1, False
+    while True:
+        beta = np.linalg.norm(residual_vector, axis=1)
+        basis = np.zeros((len(active), restart + 1, 2 * size))
+        basis[:, 0] = residual_vector / np.where(beta > 0, beta, 1.0)[:, None]
+        hessenberg = np.zeros((len(active), restart + 1, restart))
+        made = {"departure": [], "point": []}
+        step = np.zeros((len(active), 0))
+        for j in range(restart + 1):
+            # The iterate x₀ + V_j c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
+            if j:
+                target = np.zeros((len(active), j + 1))
+                target[:, 0] = beta
+                q, r = np.linalg.qr(hessenberg[:, : j + 1, :j])
+                step = np.linalg.solve(r, (q * target[:, :, None]).sum(axis=1)[:, :, None])[:, :, 0]
+                current = solution + np.einsum("bjn,bj->bn", basis[:, :j], step)
+                left = target - np.einsum("bij,bj->bi", hessenberg[:, : j + 1, :j], step)
+                current_residual = np.einsum("bjn,bj->bn", basis[:, : j + 1], left)
+            else:
+                current, current_residual = solution, residual_vector
+            done = np.zeros(len(active), dtype=bool)
+            if j or not restarted:  # a restart's start was measured as the last cycle's end
+                measure = _relative_change(current, current_residual, size)
+                for k, case in enumerate(active):
+                    histories[case].append(float(measure[k]))
+                    done[k] = measure[k] < tol or passes >= max_iterations
+            if done.any() or j == restart:
+                combined = {name: outputs[name] + (np.einsum("bj...,bj->b...", np.stack(made[name][:j], axis=1), step)
+                                                   if j else 0.0) for name in outputs}  # fmt: skip
+            if done.any():
+                for k in np.flatnonzero(done):
+                    case = active[k]
+                    results[case] = _gmres_solution(grid, case, current[k], current_residual[k], shape,
+                                                    combined["departure"][k], at_point[case] - combined["point"][k],
+                                                    histories[case], tol)  # fmt: skip
+                keep = ~done
+                active = active[keep]
+                if not len(active):
+                    return results
+                sub = grid.take(active)
+                solution, residual_vector, current, current_residual = (solution[keep], residual_vector[keep],
+                                                                        current[keep], current_residual[keep])  # fmt: skip
+                beta, basis, hessenberg, step = beta[keep], basis[keep], hessenberg[keep], step[keep]
+                made = {name: [part[keep] for part in made[name]] for name in made}
+                outputs = {name: outputs[name][keep] for name in outputs}
+                combined = {name: combined[name][keep] for name in combined}
+            if j == restart:
+                break
+            image, departure, point = operator(sub, basis[:, j], weight[active])
+            passes += 1
+            made["departure"].append(departure)
+            made["point"].append(point)
+            # Classical Gram–Schmidt, twice: two matrix products whatever the depth.
+            coefficients = np.einsum("bjn,bn->bj", basis[:, : j + 1], image)
+            image = image - np.einsum("bjn,bj->bn", basis[:, : j + 1], coefficients)
+            again = np.einsum("bjn,bn->bj", basis[:, : j + 1], image)
+            image = image - np.einsum("bjn,bj->bn", basis[:, : j + 1], again)
+            norm = np.linalg.norm(image, axis=1)
+            hessenberg[:, : j + 1, j] = coefficients + again
+            hessenberg[:, j + 1, j] = norm
+            basis[:, j + 1] = image / np.where(norm > 0, norm, 1.0)[:, None]
+        solution, residual_vector, outputs = current, current_residual, combined
+        restarted = True
+
+
+def _relative_change(iterate: np.ndarray, residual: np.ndarray, size: int) -> np.ndarray:
+    """½ max|G(Y) − Y| / max|Y| of each case, for the deflection and for its rate, whichever is larger:
+    the change the paper's average would make, so that one ``tol`` means the same on every route."""
+    halves = iterate.reshape(len(iterate), 2, size), residual.reshape(len(residual), 2, size)
+    scale = np.max(np.abs(halves[0]), axis=2)
+    change = 0.5 * np.max(np.abs(halves[1]), axis=2) / np.where(scale > 0, scale, np.inf)
+    return change.max(axis=1)
+
+
+def _gmres_solution(grid, case, iterate, residual, shape, departure, at_point, history, tol) -> CoupledSolution:
+    """The solution of case ``case`` at GMRES's ``iterate``: its loads, and the deflections they make."""
+    size = iterate.size // 2
+    under = (iterate[:size] + residual[:size]).reshape(shape[1:])  # G(x) = x + (G(x) − x)
+    loads = grid.initial_loads[case] - departure
+    converged = history[-1] < tol
+    passes = len(history)
+    if converged:
+        message = f"converged in {passes} iterations (residual {history[-1]:.3g} < tol {tol:g})"
+    else:
+        message = f"did not converge in {passes} iterations (last residual {history[-1]:.3g}, tol {tol:g})"
+    return CoupledSolution(loads, at_point, under, converged, passes, tuple(history), message, "gmres")
 
 
 _ANDERSON_DEPTH = 5

@@ -299,7 +299,10 @@ class Grid:
 
         Returns arrays of shape (B, W, n), (B, W, n) and (B, n), in m and m/s.
         """
-        q, q_rate = self.modal_response(loads)
+        return self.wheel_response(*self.modal_response(loads))
+
+    def wheel_response(self, q: np.ndarray, q_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`bridge_response` from the modal coordinates and their rates (B, modes, n)."""
         under = np.einsum("bmwk,bmk->bwk", self.shapes, q)
         under_rate = np.einsum("bmwk,bmk->bwk", self.shape_rates, q) + np.einsum("bmwk,bmk->bwk", self.shapes, q_rate)
         return under, under_rate, self.at_point(q)

@@ -39,9 +39,10 @@ def simulate(
     tol : float, > 0; the iteration stops when max|Y_{j+1} − Y_j| / max|Y_{j+1}| < tol.
         The default 1e-4 is tight; 0.02 is the paper's setting.
     max_iterations : int, 1 to 10 000; the iteration's cap
-    update : "auto" (default): the paper's average, falling back to Anderson's update and then to
-        the monolithic route when it diverges or stalls (``Result.route`` says which gave the
-        result); "average" (the paper's scheme alone) or "anderson" (accelerated, alone)
+    update : "auto" (default): GMRES on the paper's fixed point (the fewest passes), falling back to
+        the monolithic route when it does not converge (``Result.route`` says which gave the
+        result); "gmres" alone; "average" (the paper's scheme, plain averaging, alone) or
+        "anderson" (Anderson acceleration of the average, alone)
     time_step : float, optional; the sample interval (s), by default chosen from the
         fastest mode (see :meth:`Crossing.default_time_step`)
     memory_budget : int, bytes (default ``core.budget.MEMORY_BUDGET``, 1 GB); a case whose estimated
@@ -110,7 +111,8 @@ def simulate_crossings(
     states = {"constant_force": grid.modal_states(static_loads), "initial": grid.modal_states(grid.initial_loads)}
     y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     if method == "iterative":
-        solutions = couple(grid, tol, max_iterations, update)
+        initial = grid.wheel_response(*states["initial"][1:])
+        solutions = couple(grid, tol, max_iterations, update, initial)
     else:
         solutions = solve_monolithic(grid)
     loads = {"constant_force": static_loads, "initial": grid.initial_loads}

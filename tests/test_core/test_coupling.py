@@ -33,10 +33,34 @@ def test_converged_iteration_equals_the_monolithic_solve(case):
 
 
 def test_anderson_update_reaches_the_same_answer_in_fewer_iterations():
-    average = simulate(Case(), tol=1e-8)
+    average = simulate(Case(), tol=1e-8, update="average")
     anderson = simulate(Case(), tol=1e-8, update="anderson")
     assert anderson.converged and anderson.iterations < average.iterations
     np.testing.assert_allclose(anderson.y_coupled, average.y_coupled, atol=1e-6)
+
+
+@pytest.mark.parametrize("case", [Case(), Case(alpha=0.02), Case(vehicle="two-axle", bump=5)], ids=["fig4", "slow", "two-axle"])
+def test_gmres_finds_the_papers_fixed_point_in_fewer_passes(case):
+    gmres = simulate(case, tol=1e-9, max_iterations=1000)
+    average = simulate(case, tol=1e-9, max_iterations=1000, update="average")
+    assert gmres.route == "gmres" and gmres.converged and average.converged
+    assert gmres.iterations < 0.75 * average.iterations
+    assert len(gmres.residuals) == gmres.iterations and gmres.residuals[-1] < 1e-9 < gmres.residuals[0]
+    np.testing.assert_allclose(gmres.y_coupled, average.y_coupled, atol=1e-7)
+    np.testing.assert_allclose(gmres.y_under_wheels, average.y_under_wheels, atol=1e-7)
+    weight = case.vehicle_mass * case.gravity
+    np.testing.assert_allclose(gmres.load_coupled, average.load_coupled, atol=1e-7 * weight)
+
+
+def test_a_batch_solved_by_gmres_equals_its_cases_solved_alone():
+    from core.simulate import simulate_crossings
+
+    cases = [Case(alpha=0.1, gamma=gamma, kappa=kappa) for gamma, kappa in ((0.5, 0.16), (1.0, 0.3), (2.0, 1.0))]
+    together = simulate_crossings([case.crossing() for case in cases])
+    for case, batched in zip(cases, together, strict=True):
+        alone = simulate(case)
+        assert batched.iterations == alone.iterations
+        np.testing.assert_allclose(batched.y_coupled, alone.y_coupled, atol=1e-12)
 
 
 def test_the_papers_tolerance_converges_in_a_few_iterations_near_the_tight_answer():
@@ -47,8 +71,9 @@ def test_the_papers_tolerance_converges_in_a_few_iterations_near_the_tight_answe
     assert paper.std_error == pytest.approx(tight.std_error, abs=2e-3)
 
 
-def test_residual_history_records_each_iteration_and_falls():
-    result = simulate(Case(), tol=1e-6)
+@pytest.mark.parametrize("update", ["average", "anderson", "gmres"])
+def test_residual_history_records_each_iteration_and_falls(update):
+    result = simulate(Case(), tol=1e-6, update=update)
     assert len(result.residuals) == result.iterations
     assert result.residuals[-1] < 1e-6 < result.residuals[0]
     assert all(later < earlier for earlier, later in zip(result.residuals, result.residuals[1:], strict=False))
@@ -114,23 +139,15 @@ def test_a_diverging_average_falls_back_and_says_which_route_gave_the_result():
     paper = simulate(case, max_iterations=20, update="average")
     assert not paper.converged and paper.route == "average"
     fallback = simulate(case, tol=1e-8)
-    assert fallback.converged and fallback.route in ("anderson", "monolithic")
-    assert "the paper's average did not converge in 200 iterations" in fallback.message
+    assert fallback.converged and fallback.route == "monolithic"
+    assert "GMRES did not converge in 200 iterations" in fallback.message
     assert fallback.summary()["route"] == fallback.route
     direct = simulate(case, method="monolithic")
     assert np.max(np.abs(fallback.y_coupled - direct.y_coupled)) < 1e-4
 
 
-def test_when_anderson_fails_too_the_monolithic_route_answers(monkeypatch):
-    import core.coupling
-
-    real = core.coupling.iterate
-
-    def failing_anderson(grid, tol, max_iterations, update="average"):
-        return real(grid, tol, 1 if update == "anderson" else max_iterations, update)
-
-    monkeypatch.setattr(core.coupling, "iterate", failing_anderson)
+def test_when_gmres_stops_short_the_monolithic_route_answers():
     result = simulate(Case(kappa=3.0), max_iterations=3)
     assert result.converged and result.route == "monolithic"
-    assert "Anderson's update did not converge" in result.message
+    assert "GMRES did not converge in 3 iterations" in result.message
     assert np.max(np.abs(result.y_coupled - simulate(Case(kappa=3.0), method="monolithic").y_coupled)) < 1e-12

@@ -38,7 +38,7 @@ HEAVY = [
 ]
 
 
-@pytest.mark.parametrize(("inputs", "method", "update", "iterations"), HEAVY, ids=["average", "anderson", "monolithic"])
+@pytest.mark.parametrize(("inputs", "method", "update", "iterations"), HEAVY, ids=["gmres", "anderson", "monolithic"])
 def test_a_case_near_the_budget_is_solved_within_it(inputs, method, update, iterations):
     estimate = cost(Case(**inputs).crossing(), method, update)
     assert 0.5 * MEMORY_BUDGET < estimate.bytes <= MEMORY_BUDGET  # it is a heavy case, and it is accepted
