@@ -21,7 +21,7 @@ import numpy as np
 from scipy import linalg
 from scipy.interpolate import CubicSpline
 
-from .convolution import FilterBank, exponential_kernels
+from .convolution import FilterBank, exponential_kernels, hold_weights
 from .statics import BeamStatics
 from .validation import check_integer, check_number
 
@@ -258,6 +258,17 @@ def modal_filter(frequencies: np.ndarray, damping: np.ndarray, dt: np.ndarray, n
     return FilterBank(np.imag(scale * kernel[:, None]), np.imag(scale * start[:, None]), diagonal=True)
 
 
+def modal_recursion(frequencies: np.ndarray, damping: np.ndarray, dt: np.ndarray, modal_masses: np.ndarray):
+    """What :mod:`core.compiled` needs to filter wheel loads to modal [q_n; q̇_n] by recursion, for a batch
+    (arrays (B, modes), dt (B,)): the poles λ, e^{λΔt} and the hold's head and body weights
+    (B, 4, modes), and 1/M_n and 1/ω_d (B, 2, modes)."""
+    damped = frequencies * np.sqrt(1 - damping**2)
+    poles = -damping * frequencies + 1j * damped
+    head, body = hold_weights(poles, dt[:, None])
+    complex_part = np.stack([poles, np.exp(poles * dt[:, None]), head, body], axis=1)
+    return complex_part, np.stack([1 / modal_masses, 1 / damped], axis=1)
+
+
 ELEMENTS_PER_SPAN = 40
 
 
@@ -309,6 +320,7 @@ class _SineShapes:
 
     def __init__(self, span: float, wavenumbers: np.ndarray, slope: bool = False):
         self.span, self.wavenumbers, self.slope = span, wavenumbers, slope
+        self.key = ("sine", span, tuple(wavenumbers), slope)  # alike shapes are evaluated together
 
     def derivative(self) -> _SineShapes:
         return _SineShapes(self.span, self.wavenumbers, slope=True)

@@ -2,11 +2,13 @@
 
 A case is refused up front, with the cause and the way out, when its estimated peak memory
 exceeds the budget. The estimate is linear in the samples, as the solvers are: per time sample
-about 256 + 220·modes + 90·wheels² bytes (the grid's mode shapes under each wheel, the modal
-filters' spectra, the vehicle's wheel-to-wheel filters), plus 480·wheels for the Anderson
-history or 8·(122·wheels + 40) for GMRES's Krylov vectors (core.coupling.KRYLOV_VECTORS of them), and
-for the monolithic route 24·states for its state history and 32 MB for its chunk of step
-matrices. The coefficients were fitted to peak RSS measured on every route.
+about 256 + 64·wheels + 48·modes + 64·modes·wheels bytes (the grid: positions, road and loads under
+each wheel, the mode shapes and their rates under each wheel, the uncoupled modal responses), plus
+8·(122·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
+of them) or 480·wheels for the Anderson history, and for the monolithic route 24·states for its
+state history and 32 MB for its chunk of step matrices. The coefficients were checked against peak
+RSS measured on every route (tests/test_core/test_memory_bound.py); the estimate covers the worst
+case, every Krylov vector used.
 """
 
 from __future__ import annotations
@@ -17,8 +19,9 @@ from .coupling import KRYLOV_VECTORS
 
 MEMORY_BUDGET = 2**30  # bytes over the interpreter's baseline, per solve
 _PER_SAMPLE = 256
-_PER_MODE = 220
-_PER_WHEEL_PAIR = 90
+_PER_WHEEL = 64
+_PER_MODE = 48
+_PER_MODE_WHEEL = 64
 _PER_WHEEL_ANDERSON = 480
 _PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS)  # the basis (deflection and rate), each pass's loads
 _GMRES = 8 * KRYLOV_VECTORS  # each pass's deflection at the response point
@@ -59,7 +62,7 @@ def cost(crossing, method: str = "iterative", update: str = "auto", time_step: f
     samples = crossing.sample_count(time_step) + crossing.approach_samples(time_step)
     modes, wheels = crossing.bridge.modes, crossing.vehicle.wheels
     states = 2 * (modes + crossing.vehicle.mass.shape[0])
-    per_sample = _PER_SAMPLE + _PER_MODE * modes + _PER_WHEEL_PAIR * wheels**2
+    per_sample = _PER_SAMPLE + _PER_WHEEL * wheels + _PER_MODE * modes + _PER_MODE_WHEEL * modes * wheels
     anderson = method == "iterative" and update == "anderson"
     gmres = method == "iterative" and update in ("gmres", "auto")
     monolithic = method == "monolithic" or update == "auto"

@@ -42,17 +42,24 @@ def exponential_kernels(poles: np.ndarray, dt: float, n: int) -> tuple[np.ndarra
         at ``t = 0`` because nothing is applied before then.
     """
     poles = np.asarray(poles, dtype=complex)
-    mu = poles * np.asarray(dt)
+    head, body = hold_weights(poles, dt)
+    powers = np.exp((poles * np.asarray(dt))[..., None] * np.arange(n))
+    kernel = body[..., None] * powers
+    kernel[..., 0] = head
+    start = -head[..., None] * powers
+    return kernel, start
+
+
+def hold_weights(poles: np.ndarray, dt) -> tuple[np.ndarray, np.ndarray]:
+    """The head and body weights of ``e^{λt}``'s first-order-hold kernel: the weight of the sample at
+    the output itself, and of a sample m ≥ 1 steps before it divided by e^{λ m Δt}."""
+    mu = np.asarray(poles, dtype=complex) * np.asarray(dt)
     small = np.abs(mu) < _SMALL
     safe = np.where(small, 1.0, mu)
     # ∫_0^1 e^{μv} (1 - v) dv and ∫_{-1}^{1} e^{μv} (1 - |v|) dv
     head = np.where(small, 0.5 + mu / 6, (np.expm1(safe) - safe) / safe**2) * dt
     body = np.where(small, 1.0 + mu**2 / 12, (2 * np.sinh(safe / 2) / safe) ** 2) * dt
-    powers = np.exp(mu[..., None] * np.arange(n))
-    kernel = body[..., None] * powers
-    kernel[..., 0] = head
-    start = -head[..., None] * powers
-    return kernel, start
+    return head, body
 
 
 class FilterBank:

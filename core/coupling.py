@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import compiled
 from .crossing import Grid
 
 UPDATES = ("auto", "gmres", "average", "anderson")
@@ -79,7 +80,9 @@ def _after(solution: CoupledSolution, first: CoupledSolution, story: str) -> Cou
                            f"{story} {solution.message}", solution.route)  # fmt: skip
 
 
-def iterate(grid: Grid, tol: float, max_iterations: int, update: str = "average", initial=None) -> list[CoupledSolution]:
+def iterate(
+    grid: Grid, tol: float, max_iterations: int, update: str = "average", initial=None
+) -> list[CoupledSolution]:
     """The paper's iterative scheme on every case of ``grid``, together.
 
     Parameters
@@ -159,118 +162,25 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
     The loads and the deflection at the response point follow from the passes already made, by
     linearity, so a converged solve makes no pass beyond them.
     """
-    count = len(grid)
     under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
-    # The rate is weighed by 1/ω₁ so that both halves of the unknown are deflections.
-    weight = np.array([1 / c.bridge.frequencies.min() for c in grid.crossings])[:, None, None]
-    shape = under.shape
-    size = under[0].size
-    fixed_start = np.concatenate([under.reshape(count, -1), (weight * under_rate).reshape(count, -1)], axis=1)
-
-    def operator(sub, vectors, weights):
-        """(I + B V) v, with the loads' departure V v and the point deflection of B V v."""
-        deflection = vectors[:, :size].reshape(len(vectors), *shape[1:])
-        rate = vectors[:, size:].reshape(deflection.shape) / weights
-        departure = sub.road_loads.dynamic(deflection, rate)
-        response, response_rate, point = sub.bridge_response(departure)
-        image = vectors + np.concatenate([response.reshape(len(vectors), -1),
-                                          (weights * response_rate).reshape(len(vectors), -1)], axis=1)  # fmt: skip
-        return image, departure, point
-
-    restart = max(1, min(KRYLOV_VECTORS, max_iterations))
-    solution = fixed_start.copy()  # x₀ = G(0), the uncoupled deflection
-    image, departure, point = operator(grid, solution, weight)
-    residual_vector = fixed_start - image  # G(x₀) − x₀
-    outputs = {"departure": departure, "point": point}  # of the current start x₀: V x₀ and (B V x₀) at the point
-    results: list[CoupledSolution | None] = [None] * count
-    histories: list[list[float]] = [[] for _ in range(count)]
-    active, sub = np.arange(count), grid
-    passes, restarted = 1, False
-    while True:
-        beta = np.linalg.norm(residual_vector, axis=1)
-        basis = np.zeros((len(active), restart + 1, 2 * size))
-        basis[:, 0] = residual_vector / np.where(beta > 0, beta, 1.0)[:, None]
-        hessenberg = np.zeros((len(active), restart + 1, restart))
-        made = {"departure": [], "point": []}
-        step = np.zeros((len(active), 0))
-        for j in range(restart + 1):
-            # The iterate x₀ + V_j c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
-            if j:
-                target = np.zeros((len(active), j + 1))
-                target[:, 0] = beta
-                q, r = np.linalg.qr(hessenberg[:, : j + 1, :j])
-                step = np.linalg.solve(r, (q * target[:, :, None]).sum(axis=1)[:, :, None])[:, :, 0]
-                current = solution + np.einsum("bjn,bj->bn", basis[:, :j], step)
-                left = target - np.einsum("bij,bj->bi", hessenberg[:, : j + 1, :j], step)
-                current_residual = np.einsum("bjn,bj->bn", basis[:, : j + 1], left)
-            else:
-                current, current_residual = solution, residual_vector
-            done = np.zeros(len(active), dtype=bool)
-            if j or not restarted:  # a restart's start was measured as the last cycle's end
-                measure = _relative_change(current, current_residual, size)
-                for k, case in enumerate(active):
-                    histories[case].append(float(measure[k]))
-                    done[k] = measure[k] < tol or passes >= max_iterations
-            if done.any() or j == restart:
-                combined = {name: outputs[name] + (np.einsum("bj...,bj->b...", np.stack(made[name][:j], axis=1), step)
-                                                   if j else 0.0) for name in outputs}  # fmt: skip
-            if done.any():
-                for k in np.flatnonzero(done):
-                    case = active[k]
-                    results[case] = _gmres_solution(grid, case, current[k], current_residual[k], shape,
-                                                    combined["departure"][k], at_point[case] - combined["point"][k],
-                                                    histories[case], tol)  # fmt: skip
-                keep = ~done
-                active = active[keep]
-                if not len(active):
-                    return results
-                sub = grid.take(active)
-                solution, residual_vector, current, current_residual = (solution[keep], residual_vector[keep],
-                                                                        current[keep], current_residual[keep])  # fmt: skip
-                beta, basis, hessenberg, step = beta[keep], basis[keep], hessenberg[keep], step[keep]
-                made = {name: [part[keep] for part in made[name]] for name in made}
-                outputs = {name: outputs[name][keep] for name in outputs}
-                combined = {name: combined[name][keep] for name in combined}
-            if j == restart:
-                break
-            image, departure, point = operator(sub, basis[:, j], weight[active])
-            passes += 1
-            made["departure"].append(departure)
-            made["point"].append(point)
-            # Classical Gram–Schmidt, twice: two matrix products whatever the depth.
-            coefficients = np.einsum("bjn,bn->bj", basis[:, : j + 1], image)
-            image = image - np.einsum("bjn,bj->bn", basis[:, : j + 1], coefficients)
-            again = np.einsum("bjn,bn->bj", basis[:, : j + 1], image)
-            image = image - np.einsum("bjn,bj->bn", basis[:, : j + 1], again)
-            norm = np.linalg.norm(image, axis=1)
-            hessenberg[:, : j + 1, j] = coefficients + again
-            hessenberg[:, j + 1, j] = norm
-            basis[:, j + 1] = image / np.where(norm > 0, norm, 1.0)[:, None]
-        solution, residual_vector, outputs = current, current_residual, combined
-        restarted = True
-
-
-def _relative_change(iterate: np.ndarray, residual: np.ndarray, size: int) -> np.ndarray:
-    """½ max|G(Y) − Y| / max|Y| of each case, for the deflection and for its rate, whichever is larger:
-    the change the paper's average would make, so that one ``tol`` means the same on every route."""
-    halves = iterate.reshape(len(iterate), 2, size), residual.reshape(len(residual), 2, size)
-    scale = np.max(np.abs(halves[0]), axis=2)
-    change = 0.5 * np.max(np.abs(halves[1]), axis=2) / np.where(scale > 0, scale, np.inf)
-    return change.max(axis=1)
-
-
-def _gmres_solution(grid, case, iterate, residual, shape, departure, at_point, history, tol) -> CoupledSolution:
-    """The solution of case ``case`` at GMRES's ``iterate``: its loads, and the deflections they make."""
-    size = iterate.size // 2
-    under = (iterate[:size] + residual[:size]).reshape(shape[1:])  # G(x) = x + (G(x) − x)
-    loads = grid.initial_loads[case] - departure
-    converged = history[-1] < tol
-    passes = len(history)
-    if converged:
-        message = f"converged in {passes} iterations (residual {history[-1]:.3g} < tol {tol:g})"
-    else:
-        message = f"did not converge in {passes} iterations (last residual {history[-1]:.3g}, tol {tol:g})"
-    return CoupledSolution(loads, at_point, under, converged, passes, tuple(history), message, "gmres")
+    weights = np.array([1 / crossing.bridge.frequencies.min() for crossing in grid.crossings])
+    road = grid.road_loads
+    loads, deflection, under_wheels, passes, history = compiled.solve_gmres(
+        grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), weights,
+        grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion, road.recursion, road.left,
+        road.right, road.feeds, tol, max_iterations, max(1, min(KRYLOV_VECTORS, max_iterations)),
+    )  # fmt: skip
+    solutions = []
+    for case, count in enumerate(passes):
+        residuals = tuple(float(value) for value in history[case, :count])
+        converged = residuals[-1] < tol
+        if converged:
+            message = f"converged in {count} iterations (residual {residuals[-1]:.3g} < tol {tol:g})"
+        else:
+            message = f"did not converge in {count} iterations (last residual {residuals[-1]:.3g}, tol {tol:g})"
+        solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, int(count),
+                                         residuals, message, "gmres"))  # fmt: skip
+    return solutions
 
 
 _ANDERSON_DEPTH = 5

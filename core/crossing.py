@@ -8,7 +8,8 @@ from typing import Protocol
 
 import numpy as np
 
-from .bridge import ModalBridge, modal_filter
+from . import compiled
+from .bridge import ModalBridge, modal_recursion
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
 
@@ -79,7 +80,7 @@ class Crossing:
         """T_v = L / V (s): the time the leading wheel spends on the span."""
         return self.bridge.span / self.speed
 
-    @property
+    @cached_property
     def duration(self) -> float:
         """Time from the leading wheel's entry to the last wheel's exit (s)."""
         return (self.bridge.span + self.vehicle.wheelbase) / self.speed
@@ -154,6 +155,12 @@ class Crossing:
 
     def sample_count(self, time_step: float | None = None) -> int:
         """Samples on the grid no coarser than ``time_step`` (s; default from the fastest mode)."""
+        known = self.__dict__.setdefault("_sample_counts", {})  # asked for several times per solve
+        if time_step not in known:
+            known[time_step] = self._sample_count(time_step)
+        return known[time_step]
+
+    def _sample_count(self, time_step: float | None) -> int:
         if time_step is None:
             time_step = self.default_time_step()
         check_number("time_step", time_step, 0, low_open=True)
@@ -199,6 +206,23 @@ class Crossing:
                 vehicle.mass.shape[0], self.bridge.modes)  # fmt: skip
 
 
+def _per_case(functions, x: np.ndarray) -> np.ndarray:
+    """``functions[b](x[b])`` stacked over the cases b, with the mode axis second: one call for all the
+    cases whose functions are alike (the same ``key``), as the cases of a sweep on one bridge are."""
+    groups: dict = {}
+    for case, function in enumerate(functions):
+        groups.setdefault(getattr(function, "key", id(function)), []).append(case)
+    if len(groups) == 1:
+        return np.ascontiguousarray(np.moveaxis(functions[0](x), 0, 1))
+    values = None
+    for members in groups.values():
+        part = np.moveaxis(functions[members[0]](x[members]), 0, 1)
+        if values is None:
+            values = np.empty((len(functions), *part.shape[1:]))
+        values[members] = part
+    return values
+
+
 class Grid:
     """Crossings sampled on grids of the same length, with everything both solvers share.
 
@@ -213,16 +237,16 @@ class Grid:
         n = t.shape[1]
         bridges = [c.bridge for c in self.crossings]
         speeds = np.array([c.speed for c in self.crossings])
-        self.positions = np.stack([c.positions(row) for c, row in zip(self.crossings, t, strict=True)])  # (B, W, n)
-        self.shapes = np.stack([b.shape(x) for b, x in zip(bridges, self.positions, strict=True)])  # (B, M, W, n)
-        self.shape_rates = speeds[:, None, None, None] * np.stack(
-            [b.slope(x) for b, x in zip(bridges, self.positions, strict=True)]
-        )  # d/dt φ_n(x_l(t))
+        offsets = np.stack([c.vehicle.axle_offsets for c in self.crossings])
+        self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
+        self.shapes = _per_case([b.shape for b in bridges], self.positions)  # (B, M, W, n)
+        self.shape_rates = speeds[:, None, None, None] * _per_case([b.slope for b in bridges], self.positions)
         self.point_shape = np.stack([b.shape(np.array([c.response_point]))[:, 0]
                                      for b, c in zip(bridges, self.crossings, strict=True)])  # fmt: skip
         self.modal_masses = np.stack([b.modal_masses for b in bridges])
         frequencies, damping = np.stack([b.frequencies for b in bridges]), np.stack([b.damping for b in bridges])
-        self._modal_filter = modal_filter(frequencies, damping, self.dt, n)
+        # the modes' recursion (core.compiled): the bridge's part of every pass
+        self.bridge_recursion = modal_recursion(frequencies, damping, self.dt, self.modal_masses)
         profiles = [c.profile for c in self.crossings]
         self.elevation = np.stack([p.height(x) for p, x in zip(profiles, self.positions, strict=True)])
         self.elevation_rate = speeds[:, None, None] * np.stack(
@@ -261,7 +285,7 @@ class Grid:
                      "elevation", "elevation_rate", "initial_loads"):  # fmt: skip
             setattr(taken, name, getattr(self, name)[members])
         taken.road_loads = self.road_loads.take(members)
-        taken._modal_filter = self._modal_filter.take(members)
+        taken.bridge_recursion = tuple(part[members] for part in self.bridge_recursion)
         return taken
 
     def _initial_loads(self) -> np.ndarray:
@@ -285,10 +309,7 @@ class Grid:
 
     def modal_states(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``."""
-        forces = np.einsum("bmwk,bwk->bmk", self.shapes, loads) / self.modal_masses[:, :, None]
-        states = self._modal_filter(forces)
-        modes = forces.shape[1]
-        return forces, states[:, :modes], states[:, modes:]
+        return compiled.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes, *self.bridge_recursion)
 
     def at_point(self, q: np.ndarray) -> np.ndarray:
         """Deflection (B, n) at the response point from modal coordinates ``q`` (B, modes, n)."""
@@ -299,7 +320,8 @@ class Grid:
 
         Returns arrays of shape (B, W, n), (B, W, n) and (B, n), in m and m/s.
         """
-        return self.wheel_response(*self.modal_response(loads))
+        return compiled.bridge_responses(np.ascontiguousarray(loads, dtype=float), self.shapes, self.shape_rates,
+                                         self.point_shape, *self.bridge_recursion)  # fmt: skip
 
     def wheel_response(self, q: np.ndarray, q_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`bridge_response` from the modal coordinates and their rates (B, modes, n)."""

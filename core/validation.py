@@ -29,16 +29,15 @@ def check_number(
     high_open: bool = False,
 ) -> float:
     """Return ``value`` as a float, or raise if it is not a finite number in range."""
-    expected = _describe(low, high, low_open, high_open)
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} = {value!r} is not a number; expected {expected}")
+        raise ValueError(f"{name} = {value!r} is not a number; expected {_describe(low, high, low_open, high_open)}")
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"{name} = {value} is not finite; expected {expected}")
+        raise ValueError(f"{name} = {value} is not finite; expected {_describe(low, high, low_open, high_open)}")
     too_low = low is not None and (value <= low if low_open else value < low)
     too_high = high is not None and (value >= high if high_open else value > high)
     if too_low or too_high:
-        raise ValueError(f"{name} = {value:g} is out of range; expected {expected}")
+        raise ValueError(f"{name} = {value:g} is out of range; expected {_describe(low, high, low_open, high_open)}")
     return value
 
 

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .convolution import FilterBank, exponential_kernels
+from . import compiled
+from .convolution import hold_weights
 from .validation import check_number
 
 
@@ -171,23 +172,23 @@ class RoadLoads:
         self.static_loads = np.stack([v.static_loads for v in vehicles])
 
         poles, modes = np.linalg.eig(state_matrix)  # (B, states), (B, states, states)
-        kernel, start = exponential_kernels(poles, np.asarray(dt, dtype=float)[:, None], n)
         left = output_matrix @ modes  # (B, wheels, states)
         right = np.linalg.solve(modes, input_matrix)  # (B, states, wheels)
-        residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
-        self._poles, self._residues = poles, residues
-        self._filter = FilterBank(
-            np.real(np.einsum("bois,bsk->boik", residues, kernel)),
-            np.real(np.einsum("bois,bsk->boik", residues, start)),
-        )
+        self.poles = poles
+        self.left, self.right = np.ascontiguousarray(left), np.ascontiguousarray(right.astype(complex))
+        self.residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
+        dt = np.asarray(dt, dtype=float)[:, None]
+        # The filter from u to the loads, by recursion (core.compiled): e^{λΔt} and the hold's weights
+        self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, states)
+        self.feeds = np.stack([self.feedthrough, self.rate_feedthrough], axis=1)  # (B, 2, wheels, wheels)
 
     def take(self, members: np.ndarray) -> RoadLoads:
         """The same loads model restricted to the cases ``members``."""
         taken = object.__new__(RoadLoads)
         taken.__dict__.update(self.__dict__)
-        for name in ("feedthrough", "rate_feedthrough", "static_loads", "_poles", "_residues"):
+        for name in ("feedthrough", "rate_feedthrough", "static_loads", "poles", "residues", "left", "right"):
             setattr(taken, name, getattr(self, name)[members])
-        taken._filter = self._filter.take(members)
+        taken.recursion, taken.feeds = self.recursion[members], self.feeds[members]
         return taken
 
     def _batch(self, array):
@@ -202,8 +203,9 @@ class RoadLoads:
 
     def dynamic(self, elevation: np.ndarray, elevation_rate: np.ndarray) -> np.ndarray:
         """The loads' departure from static (..., wheels, n); linear in u and u̇."""
-        u, u_rate = self._batch(elevation), self._batch(elevation_rate)
-        loads = self._filter(u) + self.feedthrough @ u + self.rate_feedthrough @ u_rate
+        u = np.ascontiguousarray(self._batch(elevation), dtype=float)
+        u_rate = np.ascontiguousarray(self._batch(elevation_rate), dtype=float)
+        loads = compiled.vehicle_departures(u, u_rate, self.recursion, self.left, self.right, self.feeds)
         return self._unbatch(loads)
 
     def steps(self, t: np.ndarray, rises: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -217,8 +219,8 @@ class RoadLoads:
         t, rises, times = self._batch(np.asarray(t)), self._batch(np.asarray(rises)), self._batch(np.asarray(times))
         since = t[:, None, :] - times[:, :, None]  # (B, wheels in, n)
         after = since >= 0
-        lam = self._poles[:, None, :, None]
+        lam = self.poles[:, None, :, None]
         growth = np.where(after[:, :, None, :], np.expm1(lam * np.maximum(since, 0)[:, :, None, :]) / lam, 0.0)
-        response = np.real(np.einsum("bois,bisk->boik", self._residues, growth))  # (B, out, in, n)
+        response = np.real(np.einsum("bois,bisk->boik", self.residues, growth))  # (B, out, in, n)
         response += self.feedthrough[..., None] * after[:, None, :, :]
         return self._unbatch(np.einsum("boik,bi->bok", response, rises))

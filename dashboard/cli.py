@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core import __version__
+from core import __version__, compiled
 from core.case import Case
 from core.effects import Effect
 from core.files import write_atomically
@@ -485,6 +485,8 @@ def _serve(args) -> int:
     if not 1 <= args.port <= 65535:
         raise ValueError(f"port = {args.port} is out of range; expected an integer from 1 to 65535")
     from .serving import serve_command  # Panel is needed here only
+
+    compiled.warm()  # the solver's kernels, compiled once after an install, before any student waits for them
 
     origins = serve_origins(args.address, args.port, args.allow_websocket_origin)
     command, environment = serve_command(args.address, args.port, origins, show=args.show)

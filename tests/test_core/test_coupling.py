@@ -39,7 +39,9 @@ def test_anderson_update_reaches_the_same_answer_in_fewer_iterations():
     np.testing.assert_allclose(anderson.y_coupled, average.y_coupled, atol=1e-6)
 
 
-@pytest.mark.parametrize("case", [Case(), Case(alpha=0.02), Case(vehicle="two-axle", bump=5)], ids=["fig4", "slow", "two-axle"])
+@pytest.mark.parametrize(
+    "case", [Case(), Case(alpha=0.02), Case(vehicle="two-axle", bump=5)], ids=["fig4", "slow", "two-axle"]
+)
 def test_gmres_finds_the_papers_fixed_point_in_fewer_passes(case):
     gmres = simulate(case, tol=1e-9, max_iterations=1000)
     average = simulate(case, tol=1e-9, max_iterations=1000, update="average")

@@ -24,7 +24,7 @@ def test_a_case_over_the_memory_budget_is_refused_before_it_is_solved():
     estimate = cost(heavy.crossing())
     assert estimate.bytes > MEMORY_BUDGET
     started = time.perf_counter()
-    with pytest.raises(ValueError, match=r"needs about 2,\d{3} MB \(261,171 time samples × 20 modes and 5 wheels\)"):
+    with pytest.raises(ValueError, match=r"needs about \d,\d{3} MB \(261,171 time samples × 20 modes and 5 wheels\)"):
         simulate(heavy)
     assert time.perf_counter() - started < 5  # refused, not attempted (the solve takes about a minute)
 

@@ -25,28 +25,30 @@ with open("/proc/self/status") as status:
     size = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmSize:"))
 resource.setrlimit(resource.RLIMIT_AS, (size + int(sys.argv[4]), resource.RLIM_INFINITY))
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-result = simulate(case, method=method, update=update, max_iterations=int(sys.argv[5]))
+result = simulate(case, method=method, update=update, max_iterations=int(sys.argv[5]), memory_budget=int(sys.argv[4]))
 grown = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024
 print(json.dumps({"grown": grown, "samples": len(result.t), "route": result.route}))
 """
 
-# Near the top of the budget, and quick: the most samples (slow crossings, many modes) on each route.
+# Near the top of a budget, and quick: the most samples (slow crossings, many modes) on each route.
 HEAVY = [
-    ({"modes": 20, "alpha": 0.0003}, "iterative", "auto", 200),
-    ({"modes": 20, "alpha": 0.0003}, "iterative", "anderson", 200),
-    ({"modes": 10, "alpha": 0.0002}, "monolithic", "auto", 1),
+    ({"modes": 20, "alpha": 0.0003}, "iterative", "auto", 200, MEMORY_BUDGET),
+    ({"vehicle": "five-axle", "modes": 20, "alpha": 0.01}, "iterative", "gmres", 200, MEMORY_BUDGET // 2),
+    ({"modes": 20, "alpha": 0.0005}, "iterative", "anderson", 200, MEMORY_BUDGET // 4),
+    ({"modes": 10, "alpha": 0.0004}, "monolithic", "auto", 1, MEMORY_BUDGET // 4),
 ]
 
 
-@pytest.mark.parametrize(("inputs", "method", "update", "iterations"), HEAVY, ids=["gmres", "anderson", "monolithic"])
-def test_a_case_near_the_budget_is_solved_within_it(inputs, method, update, iterations):
+@pytest.mark.parametrize(("inputs", "method", "update", "iterations", "budget"), HEAVY,
+                         ids=["gmres", "gmres-five-axle", "anderson", "monolithic"])  # fmt: skip
+def test_a_case_near_the_budget_is_solved_within_it(inputs, method, update, iterations, budget):
     estimate = cost(Case(**inputs).crossing(), method, update)
-    assert 0.5 * MEMORY_BUDGET < estimate.bytes <= MEMORY_BUDGET  # it is a heavy case, and it is accepted
+    assert 0.5 * budget < estimate.bytes <= budget  # it is a heavy case, and it is accepted
     done = subprocess.run(
-        [sys.executable, "-c", CHILD, json.dumps(inputs), method, update, str(MEMORY_BUDGET), str(iterations)],
+        [sys.executable, "-c", CHILD, json.dumps(inputs), method, update, str(budget), str(iterations)],
         capture_output=True, text=True, cwd=ROOT, timeout=300,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]
     measured = json.loads(done.stdout)
-    assert measured["grown"] < MEMORY_BUDGET
+    assert measured["grown"] < budget
     assert measured["grown"] < 1.25 * estimate.bytes  # the estimate is a fair guide, not a loose bound

@@ -1,0 +1,307 @@
+"""The coupled iteration compiled: GMRES over passes of exact recursive filters, case by case.
+
+A pass of the paper's scheme filters the deflection under the wheels through the vehicle and
+the wheel loads through the bridge modes. Every such filter here is a sum of first-order modes
+e^{λt} driven by a sampled input held linearly between samples (:mod:`core.convolution`); its
+FFT convolution with the exactly integrated kernel equals, sample for sample, the recursion
+
+    u_0 = −h g_0,   u_{k+1} = a (u_k + b g_k),   z_k = h g_k + u_k,
+
+with a = e^{λΔt}, h the kernel's head weight and b its body weight, on the sharpened input g.
+The recursion costs O(samples) per mode with no padding and no transforms, so a whole coupled
+solve runs in compiled code with no Python between passes (tests/test_core/test_compiled.py
+checks it against the FFT convolution). The solve itself is GMRES on the fixed point, as
+:func:`core.coupling.solve_gmres` describes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _sharpen(samples, out):
+    """``out = g − Δ²g / 12`` at interior samples (see :func:`core.convolution._sharpen`)."""
+    n = samples.shape[0]
+    out[0] = samples[0]
+    out[n - 1] = samples[n - 1]
+    for k in range(1, n - 1):
+        out[k] = samples[k] - (samples[k + 1] - 2.0 * samples[k] + samples[k - 1]) / 12.0
+
+
+@njit(cache=True)
+def _recursion(sharpened, a, h, b, z):
+    """``z`` = the first-order-hold convolution of ``sharpened`` with e^{λt}, a = e^{λΔt} (see above)."""
+    u = -h * sharpened[0]
+    for k in range(sharpened.shape[0]):
+        g = sharpened[k]
+        z[k] = h * g + u
+        u = a * (u + b * g)
+
+
+@njit(cache=True)
+def _vehicle_departure(deflection, rate, vehicle, left, right, feed, sharpened, combined, z, out):
+    """The wheel loads' departure from static (W, n) when the surface under each tyre is lowered by
+    ``deflection`` with ``rate`` (see :meth:`core.vehicle.RoadLoads.dynamic`). ``vehicle`` holds the
+    poles' e^{λΔt}, head and body weights (3, states); each pole s is driven by Σ_i right[s, i] u_i and
+    loads wheel o by Re(left[o, s] z_s); ``feed`` holds the feedthroughs of u and u̇ (2, W, W)."""
+    wheels, n = deflection.shape
+    out[:, :] = 0.0
+    for s in range(vehicle.shape[1]):
+        combined[:] = 0.0
+        for i in range(wheels):
+            weight = right[s, i]
+            for k in range(n):
+                combined[k] += weight * deflection[i, k]
+        _sharpen(combined, sharpened)
+        _recursion(sharpened, vehicle[0, s], vehicle[1, s], vehicle[2, s], z)
+        for o in range(wheels):
+            weight = left[o, s]
+            for k in range(n):
+                out[o, k] += (weight * z[k]).real
+    for o in range(wheels):
+        for i in range(wheels):
+            d, c = feed[0, o, i], feed[1, o, i]
+            if d != 0.0 or c != 0.0:
+                for k in range(n):
+                    out[o, k] += d * deflection[i, k] + c * rate[i, k]
+
+
+@njit(cache=True)
+def _modal_force(loads, shapes, inverse_mass, m, force):
+    """g_m = Σ_l φ_m(x_l) P_l / M_m."""
+    wheels, n = loads.shape
+    for k in range(n):
+        total = 0.0
+        for w in range(wheels):
+            total += shapes[m, w, k] * loads[w, k]
+        force[k] = total * inverse_mass
+
+
+@njit(cache=True)
+def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, force, sharpened, z, under,
+                     under_rate, point):  # fmt: skip
+    """Deflection under the wheels, its rate and at the response point (see
+    :meth:`core.crossing.Grid.bridge_response`) for wheel ``loads`` (W, n). ``bridge`` holds the
+    modes' λ, e^{λΔt}, head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes)."""
+    modes, wheels, n = shapes.shape
+    under[:, :] = 0.0
+    under_rate[:, :] = 0.0
+    point[:] = 0.0
+    for m in range(modes):
+        _modal_force(loads, shapes, scales[0, m], m, force)
+        _sharpen(force, sharpened)
+        _recursion(sharpened, bridge[1, m], bridge[2, m], bridge[3, m], z)
+        scale, lam, at = scales[1, m], bridge[0, m], point_shape[m]
+        for k in range(n):
+            zk = z[k] * scale
+            q, q_rate = zk.imag, (lam * zk).imag
+            for w in range(wheels):
+                under[w, k] += shapes[m, w, k] * q
+                under_rate[w, k] += shape_rates[m, w, k] * q + shapes[m, w, k] * q_rate
+            point[k] += at * q
+
+
+@njit(cache=True)
+def vehicle_departures(deflection, rate, vehicle, left, right, feed):
+    """:func:`_vehicle_departure` of each case of a batch: arrays with a leading case axis."""
+    cases, wheels, n = deflection.shape
+    out = np.empty((cases, wheels, n))
+    sharpened, combined, z = (np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128),
+                              np.empty(n, dtype=np.complex128))  # fmt: skip
+    for c in range(cases):
+        _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], sharpened, combined, z,
+                           out[c])  # fmt: skip
+    return out
+
+
+@njit(cache=True)
+def modal_states(loads, shapes, bridge, scales):
+    """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n)."""
+    cases, modes, wheels, n = shapes.shape
+    forces, q, q_rate = np.empty((cases, modes, n)), np.empty((cases, modes, n)), np.empty((cases, modes, n))
+    sharpened, z = np.empty(n), np.empty(n, dtype=np.complex128)
+    for c in range(cases):
+        for m in range(modes):
+            _modal_force(loads[c], shapes[c], scales[c, 0, m], m, forces[c, m])
+            _sharpen(forces[c, m], sharpened)
+            _recursion(sharpened, bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], z)
+            for k in range(n):
+                zk = z[k] * scales[c, 1, m]
+                q[c, m, k] = zk.imag
+                q_rate[c, m, k] = (bridge[c, 0, m] * zk).imag
+    return forces, q, q_rate
+
+
+@njit(cache=True)
+def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
+    """:func:`_bridge_response` of each case of a batch: (B, W, n), (B, W, n) and (B, n)."""
+    cases, modes, wheels, n = shapes.shape
+    under, under_rate, point = np.empty((cases, wheels, n)), np.empty((cases, wheels, n)), np.empty((cases, n))
+    force, sharpened, z = np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128)
+    for c in range(cases):
+        _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], force,
+                         sharpened, z, under[c], under_rate[c], point[c])  # fmt: skip
+    return under, under_rate, point
+
+
+@njit(cache=True)
+def _measure(iterate, residual, size):
+    """½ max|G(Y) − Y| / max|Y| for the deflection and for its rate, whichever is larger."""
+    worst = 0.0
+    for half in range(2):
+        top, change = 0.0, 0.0
+        for k in range(half * size, (half + 1) * size):
+            top = max(top, abs(iterate[k]))
+            change = max(change, abs(residual[k]))
+        value = 0.5 * change / top if top > 0 else (0.0 if change == 0 else np.inf)
+        worst = max(worst, value)
+    return worst
+
+
+@njit(cache=True)
+def _least_squares(hessenberg, beta, j, work, step):
+    """``step`` = c minimising |β e₁ − H̄ c| over the first j columns, by Givens rotations of a copy."""
+    for row in range(j + 1):
+        for col in range(j):
+            work[row, col] = hessenberg[row, col]
+        work[row, j] = 0.0
+    work[0, j] = beta
+    for i in range(j):
+        x, y = work[i, i], work[i + 1, i]
+        r = np.hypot(x, y)
+        c, s = (1.0, 0.0) if r == 0 else (x / r, y / r)
+        for col in range(i, j + 1):
+            top, bottom = work[i, col], work[i + 1, col]
+            work[i, col], work[i + 1, col] = c * top + s * bottom, -s * top + c * bottom
+    for i in range(j - 1, -1, -1):
+        total = work[i, j]
+        for col in range(i + 1, j):
+            total -= work[i, col] * step[col]
+        step[i] = total / work[i, i] if work[i, i] != 0 else 0.0
+
+
+@njit(cache=True)
+def _add(target, factor, source):
+    """target += factor · source, over the flat arrays."""
+    for k in range(target.shape[0]):
+        target[k] += factor * source[k]
+
+
+@njit(cache=True)
+def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, force,
+          sharpened, z, complex_work, deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
+    """One pass of the paper's scheme on ``vector`` = [Y, Ẏ/ω₁]: ``image`` = (I + B V) v, with the loads'
+    departure V v and the response-point deflection of B V v."""
+    wheels, n = deflection.shape
+    size = wheels * n
+    for w in range(wheels):
+        for k in range(n):
+            deflection[w, k] = vector[w * n + k]
+            rate[w, k] = vector[size + w * n + k] / weight
+    _vehicle_departure(deflection, rate, vehicle, left, right, feed, complex_work[0], complex_work[1], z, departure)
+    _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, force, sharpened, z, response,
+                     response_rate, point)  # fmt: skip
+    for w in range(wheels):
+        for k in range(n):
+            image[w * n + k] = vector[w * n + k] + response[w, k]
+            image[size + w * n + k] = vector[size + w * n + k] + weight * response_rate[w, k]
+
+
+@njit(cache=True)
+def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rates, point_shape, bridge, scales,
+                vehicle, left, right, feed, tol, max_iterations, restart):  # fmt: skip
+    """GMRES on the fixed point of each case of a batch (arrays with a leading case axis), as
+    :func:`core.coupling.solve_gmres` describes.
+
+    Returns the loads (B, W, n), the deflection at the response point (B, n) and under the wheels
+    (B, W, n), the passes made (B,) and the residual after each pass (B, max_iterations)."""
+    cases, wheels, n = under0.shape
+    size = wheels * n
+    total = 2 * size
+    loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
+    passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
+    force, sharpened, z = np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128)
+    complex_work = np.empty((2, n), dtype=np.complex128)
+    deflection, rate, response, response_rate = (np.empty((wheels, n)), np.empty((wheels, n)), np.empty((wheels, n)),
+                                                 np.empty((wheels, n)))  # fmt: skip
+    fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
+    current, current_residual = np.empty(total), np.empty(total)
+    start_departure, start_point = np.empty((wheels, n)), np.empty(n)
+    basis = np.empty((restart + 1, total))
+    hessenberg, work = np.zeros((restart + 1, restart)), np.zeros((restart + 1, restart + 1))
+    step = np.zeros(restart)
+    made_departure, made_point = np.empty((restart, wheels, n)), np.empty((restart, n))
+    for c in range(cases):
+        weight = weights[c]
+        for w in range(wheels):
+            for k in range(n):
+                fixed[w * n + k] = under0[c, w, k]
+                fixed[size + w * n + k] = weight * rate0[c, w, k]
+        solution[:] = fixed
+        _pass(solution, weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
+              left[c], right[c], feed[c], force, sharpened, z, complex_work, deflection, rate, response,
+              response_rate, image, start_departure, start_point)  # fmt: skip
+        for k in range(total):
+            residual[k] = fixed[k] - image[k]
+        count = 1
+        history[c, 0] = _measure(solution, residual, size)
+        finished = history[c, 0] < tol or count >= max_iterations
+        while not finished:
+            beta = np.sqrt(np.dot(residual, residual))
+            for k in range(total):
+                basis[0, k] = residual[k] / beta if beta > 0 else residual[k]
+            hessenberg[:, :] = 0.0
+            steps = 0
+            for j in range(restart):
+                _pass(basis[j], weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
+                      left[c], right[c], feed[c], force, sharpened, z, complex_work, deflection, rate, response,
+                      response_rate, image, made_departure[j], made_point[j])  # fmt: skip
+                count += 1
+                for i in range(j + 1):  # modified Gram–Schmidt
+                    coefficient = np.dot(basis[i], image)
+                    hessenberg[i, j] = coefficient
+                    _add(image, -coefficient, basis[i])
+                norm = np.sqrt(np.dot(image, image))
+                hessenberg[j + 1, j] = norm
+                for k in range(total):
+                    basis[j + 1, k] = image[k] / norm if norm > 0 else image[k]
+                steps = j + 1
+                # The iterate x₀ + V c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
+                _least_squares(hessenberg, beta, steps, work, step)
+                current[:] = solution
+                for i in range(steps):
+                    _add(current, step[i], basis[i])
+                current_residual[:] = 0.0
+                for row in range(steps + 1):
+                    factor = beta if row == 0 else 0.0
+                    for col in range(steps):
+                        factor -= hessenberg[row, col] * step[col]
+                    _add(current_residual, factor, basis[row])
+                history[c, count - 1] = _measure(current, current_residual, size)
+                if history[c, count - 1] < tol or count >= max_iterations:
+                    finished = True
+                    break
+            for i in range(steps):  # the passes' loads and point deflections, combined as the iterate is
+                _add(start_departure.ravel(), step[i], made_departure[i].ravel())
+                _add(start_point, step[i], made_point[i])
+            solution[:] = current
+            residual[:] = current_residual
+        passes[c] = count
+        for w in range(wheels):
+            for k in range(n):
+                loads[c, w, k] = initial_loads[c, w, k] - start_departure[w, k]
+                under[c, w, k] = solution[w * n + k] + residual[w * n + k]  # G(x) = x + (G(x) − x)
+        for k in range(n):
+            point[c, k] = point0[c, k] - start_point[k]
+    return loads, point, under, passes, history
+
+
+def warm() -> None:
+    """Compile every kernel now (or load it from numba's cache): the first solve after an install
+    otherwise waits for the compiler, about 15 s on two cores."""
+    from .case import Case
+    from .simulate import simulate
+
+    simulate(Case(alpha=0.2, modes=1))
