@@ -26,6 +26,7 @@ from .statics import BeamStatics
 from .validation import check_integer, check_number
 
 ShapeFunction = Callable[[np.ndarray], np.ndarray]
+_MEASURED: dict = {}  # ModalBridge.shape_measures of tabulated shapes, by the shapes' key
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,11 +99,19 @@ class ModalBridge:
         exact = getattr(self.shape, "measures", None)
         if exact is not None:
             return exact()
+        key = getattr(self.shape, "key", None)
+        if key is not None and key in _MEASURED:  # the same shapes on another bridge object (a study's cases)
+            return _MEASURED[key]
         x = np.linspace(0.0, self.span, 4097)
         shapes = np.abs(self.shape(x))
         peaks = shapes.max(axis=1)
         wavenumbers = np.max(np.abs(self.slope(x)), axis=1) / peaks
-        return peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
+        measures = peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
+        if key is not None:
+            if len(_MEASURED) >= 64:
+                _MEASURED.clear()
+            _MEASURED[key] = measures
+        return measures
 
     @classmethod
     def simply_supported(
@@ -360,6 +369,8 @@ class _HermiteShapes:
 
     def __init__(self, nodes: np.ndarray, nodal: np.ndarray, slope: bool = False):
         self.nodes, self.nodal, self.slope = nodes, nodal, slope
+        # alike shapes (the same beam in each case of a study) are evaluated together
+        self.key = ("hermite", nodes.tobytes(), nodal.tobytes(), slope)
 
     def derivative(self) -> _HermiteShapes:
         return _HermiteShapes(self.nodes, self.nodal, slope=True)

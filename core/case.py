@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 from .bridge import ModalBridge
 from .crossing import Crossing
@@ -384,8 +384,8 @@ class Case:
 
     @cached_property
     def _vehicle(self) -> LumpedVehicle:
-        if self.vehicle == "sdof":
-            return LumpedVehicle.sdof(self.vehicle_mass, self.omega_v, self.zeta_v, self.gravity)
+        if self.vehicle_file is None:
+            return _library_vehicle(self.vehicle, self.gravity, self.vehicle_mass, self.omega_v, self.zeta_v)
         return scaled(self._unscaled_vehicle(), self.vehicle_mass, self.omega_v, self.zeta_v)
 
     def _unscaled_vehicle(self) -> LumpedVehicle:
@@ -410,3 +410,12 @@ class Case:
         point = bridge.response_point if self.response_point is None else self.response_point
         return Crossing(bridge, self.vehicle_model(), self.profile(), self.speed, point,
                         self.approach_length)  # fmt: skip
+
+
+@lru_cache(maxsize=256)
+def _library_vehicle(kind: str, gravity: float, mass: float, omega_v: float, zeta_v: float) -> LumpedVehicle:
+    """A library vehicle scaled to a mass, bounce frequency and damping; kept, since the cases of a study
+    (every realisation of a Monte Carlo study) share it. Vehicles are never modified once built."""
+    if kind == "sdof":
+        return LumpedVehicle.sdof(mass, omega_v, zeta_v, gravity)
+    return scaled(vehicle(kind, gravity), mass, omega_v, zeta_v)

@@ -16,8 +16,30 @@ checks it against the FFT convolution). The solve itself is GMRES on the fixed p
 
 from __future__ import annotations
 
+import functools
+import signal
+import threading
+
 import numpy as np
 from numba import njit
+
+
+def _interruptible(kernel):
+    """``kernel`` callable from Python with Ctrl-C held until it returns: a signal handled while numba's
+    dispatcher runs is reported as a SystemError, not as the KeyboardInterrupt it is."""
+
+    @functools.wraps(kernel)
+    def call(*args):
+        if threading.current_thread() is not threading.main_thread():
+            return kernel(*args)  # signals are handled in the main thread only
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            return kernel(*args)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a Ctrl-C held meanwhile is raised now
+
+    call.kernel = kernel
+    return call
 
 
 @njit(cache=True)
@@ -103,6 +125,7 @@ def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, fo
             point[k] += at * q
 
 
+@_interruptible
 @njit(cache=True)
 def vehicle_departures(deflection, rate, vehicle, left, right, feed):
     """:func:`_vehicle_departure` of each case of a batch: arrays with a leading case axis."""
@@ -116,6 +139,7 @@ def vehicle_departures(deflection, rate, vehicle, left, right, feed):
     return out
 
 
+@_interruptible
 @njit(cache=True)
 def modal_states(loads, shapes, bridge, scales):
     """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n)."""
@@ -134,6 +158,7 @@ def modal_states(loads, shapes, bridge, scales):
     return forces, q, q_rate
 
 
+@_interruptible
 @njit(cache=True)
 def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
     """:func:`_bridge_response` of each case of a batch: (B, W, n), (B, W, n) and (B, n)."""
@@ -209,6 +234,7 @@ def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehi
             image[size + w * n + k] = vector[size + w * n + k] + weight * response_rate[w, k]
 
 
+@_interruptible
 @njit(cache=True)
 def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rates, point_shape, bridge, scales,
                 vehicle, left, right, feed, tol, max_iterations, restart):  # fmt: skip

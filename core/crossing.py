@@ -95,13 +95,10 @@ class Crossing:
 
         Uses the modal model itself, so the quasi-static response tends to exactly 1.
         """
-        offsets = self.vehicle.axle_offsets
-        span = self.bridge.span
-        sweep = np.linspace(0, span + offsets.max(), 2001)
-        lead = np.concatenate([sweep, self.response_point + offsets])
-        positions = lead[None, :] - offsets[:, None]
-        loads = np.broadcast_to(self.vehicle.static_loads[:, None], positions.shape)
-        largest = float(np.max(np.abs(self.bridge.static_response(self.response_point, positions, loads))))
+        bridge = self.bridge
+        at_point = bridge.shape(np.array([self.response_point]))[:, 0] / (bridge.modal_masses * bridge.frequencies**2)
+        shapes = _static_sweep(bridge, self.vehicle.axle_offsets, self.response_point)
+        largest = float(np.max(np.abs(np.einsum("n,nwk,w->k", at_point, shapes, self.vehicle.static_loads))))
         if not largest > 0:
             raise ValueError(
                 f"the static deflection at the response point x = {self.response_point:g} m is zero "
@@ -206,20 +203,45 @@ class Crossing:
                 vehicle.mass.shape[0], self.bridge.modes)  # fmt: skip
 
 
+_SWEPT: dict = {}  # _static_sweep's shapes, by the bridge's shapes, the axles and the response point
+
+
+def _static_sweep(bridge: ModalBridge, offsets: np.ndarray, point: float) -> np.ndarray:
+    """φ_n under each wheel (modes, wheels, k) as the vehicle's leading wheel sweeps the deck, and with each
+    wheel at the response point: where the static deflection there may peak. Kept for alike bridges and
+    vehicles, as every case of a study has them."""
+    key = getattr(bridge.shape, "key", None)
+    known = None if key is None else (key, offsets.tobytes(), point)
+    if known is not None and known in _SWEPT:
+        return _SWEPT[known]
+    sweep = np.linspace(0, bridge.span + offsets.max(), 2001)
+    lead = np.concatenate([sweep, point + offsets])
+    shapes = bridge.shape(lead[None, :] - offsets[:, None])
+    if known is not None:
+        if len(_SWEPT) >= 16:
+            _SWEPT.clear()
+        _SWEPT[known] = shapes
+    return shapes
+
+
 def _per_case(functions, x: np.ndarray) -> np.ndarray:
-    """``functions[b](x[b])`` stacked over the cases b, with the mode axis second: one call for all the
-    cases whose functions are alike (the same ``key``), as the cases of a sweep on one bridge are."""
+    """``functions[b](x[b])`` stacked over the cases b, with the mode axis second. Cases whose functions are
+    alike (the same ``key``: one bridge through a sweep) are evaluated in one call, and those that also share
+    their positions (the realisations of a Monte Carlo study) once."""
     groups: dict = {}
     for case, function in enumerate(functions):
-        groups.setdefault(getattr(function, "key", id(function)), []).append(case)
-    if len(groups) == 1:
-        return np.ascontiguousarray(np.moveaxis(functions[0](x), 0, 1))
+        groups.setdefault((getattr(function, "key", id(function)), x[case].tobytes()), []).append(case)
+    alike: dict = {}
+    for (key, _), members in groups.items():
+        alike.setdefault(key, []).append(members)
     values = None
-    for members in groups.values():
-        part = np.moveaxis(functions[members[0]](x[members]), 0, 1)
+    for families in alike.values():
+        firsts = [members[0] for members in families]
+        part = np.moveaxis(functions[firsts[0]](x[firsts]), 0, 1)
         if values is None:
             values = np.empty((len(functions), *part.shape[1:]))
-        values[members] = part
+        for members, row in zip(families, part, strict=True):
+            values[members] = row
     return values
 
 

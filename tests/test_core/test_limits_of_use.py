@@ -109,7 +109,7 @@ def test_ctrl_c_exits_130_with_one_line_and_leaves_no_partial_csv(tmp_path):
     time.sleep(4)  # imports, then solving
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=60)
-    assert process.returncode == 130
+    assert process.returncode == 130, err[-3000:]
     assert err.strip().splitlines() == ["vbi sweep: interrupted; no partial output was written"]
     assert "Traceback" not in err and list(tmp_path.iterdir()) == []
 
