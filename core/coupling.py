@@ -223,77 +223,61 @@ _GAUSS_NODES = np.array([0.5 - _ROOT3 / 6, 0.5 + _ROOT3 / 6])
 _GAUSS_MATRIX = np.array([[0.25, 0.25 - _ROOT3 / 6], [0.25 + _ROOT3 / 6, 0.25]])
 
 
-def _coupled_system(grid: Grid, t: np.ndarray):
-    """Matrices of ẋ = A(t) x + b(t) and of the loads P = P_st + F(t) x + f(t).
-
-    The state is x = [q_bridge, q̇_bridge, q_vehicle, q̇_vehicle].
-    """
-    crossing = grid.crossing
-    bridge, vehicle, profile, speed = crossing.bridge, crossing.vehicle, crossing.profile, crossing.speed
-    modes, dofs = bridge.modes, vehicle.mass.shape[0]
-    size = 2 * (modes + dofs)
-    positions = crossing.positions(t)
-    shapes = bridge.shape(positions).transpose(2, 1, 0)  # (T, wheels, modes)
-    shape_rates = speed * bridge.slope(positions).transpose(2, 1, 0)
-    kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]  # (wheels, 1)
-    count = len(t)
-
-    # Tyre force f = kt (u − A q_v) + ct (u̇ − A q̇_v), u = r − Φ q_b, u̇ = ṙ − Φ' q_b − Φ q̇_b.
-    load_gain = np.zeros((count, vehicle.wheels, size))
-    load_gain[:, :, :modes] = -kt * shapes - ct * shape_rates
-    load_gain[:, :, modes : 2 * modes] = -ct * shapes
-    load_gain[:, :, 2 * modes : 2 * modes + dofs] = -kt * vehicle.contact
-    load_gain[:, :, 2 * modes + dofs :] = -ct * vehicle.contact
-    load_offset = (kt * profile.height(positions) + ct * speed * profile.slope(positions)).T
-
-    m_bridge = 1 / bridge.modal_masses
-    m_vehicle = np.linalg.inv(vehicle.mass)
-    system = np.zeros((count, size, size))
-    system[:, :modes, modes : 2 * modes] = np.eye(modes)
-    system[:, modes : 2 * modes, :modes] = -np.diag(bridge.frequencies**2)
-    system[:, modes : 2 * modes, modes : 2 * modes] = -np.diag(2 * bridge.damping * bridge.frequencies)
-    system[:, modes : 2 * modes] += m_bridge[None, :, None] * np.einsum("twn,tws->tns", shapes, load_gain)
-    system[:, 2 * modes : 2 * modes + dofs, 2 * modes + dofs :] = np.eye(dofs)
-    system[:, 2 * modes + dofs :, 2 * modes : 2 * modes + dofs] = -m_vehicle @ vehicle.stiffness
-    system[:, 2 * modes + dofs :, 2 * modes + dofs :] = -m_vehicle @ vehicle.damping
-    system[:, 2 * modes + dofs :] += np.einsum("dw,tws->tds", m_vehicle @ vehicle.contact.T, load_gain)
-
-    forcing = np.zeros((count, size))
-    wheel_loads = vehicle.static_loads[None, :] + load_offset
-    forcing[:, modes : 2 * modes] = m_bridge * np.einsum("twn,tw->tn", shapes, wheel_loads)
-    forcing[:, 2 * modes + dofs :] = load_offset @ (m_vehicle @ vehicle.contact.T).T
-    return system, forcing, load_gain, load_offset
+CHUNK_BYTES = 16 * 2**20  # working memory for one chunk of steps' stage shapes and states
 
 
-def _step_maps(grid: Grid, starts: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One Gauss–Legendre step from each of ``starts`` over ``widths``: x ← T x + i, as (T, i)."""
-    size = 2 * (grid.crossing.bridge.modes + grid.crossing.vehicle.mass.shape[0])
-    stage_times = (starts[:, None] + widths[:, None] * _GAUSS_NODES[None, :]).ravel()
-    system, forcing, _, _ = _coupled_system(grid, stage_times)
-    system = system.reshape(-1, 2, size, size)
-    forcing = forcing.reshape(-1, 2, size)
-    steps = len(starts)
-    # Stage equations k_i = A_i (x + h Σ_j a_ij k_j) + b_i, solved for all steps at once.
-    lhs = np.zeros((steps, 2 * size, 2 * size))
-    for i in range(2):
-        for j in range(2):
-            block = -widths[:, None, None] * _GAUSS_MATRIX[i, j] * system[:, i]
-            if i == j:
-                block = block + np.eye(size)
-            lhs[:, i * size : (i + 1) * size, j * size : (j + 1) * size] = block
-    rhs = np.concatenate([system.reshape(steps, 2 * size, size), forcing.reshape(steps, 2 * size, 1)], axis=2)
-    stages = np.linalg.solve(lhs, rhs)
-    combined = 0.5 * widths[:, None, None] * (stages[:, :size] + stages[:, size:])
-    return combined[:, :, :size] + np.eye(size), combined[:, :, size]
+def chunk_steps(modes: int, wheels: int, size: int) -> int:
+    """Steps advanced together: about CHUNK_BYTES of their two stages' shapes and rates under each wheel
+    (with the temporaries that evaluate them) and their states."""
+    return max(16, CHUNK_BYTES // (16 * (6 * modes * wheels + size)))
 
 
-CHUNK_BYTES = 16 * 2**20  # working memory for one chunk of step matrices
+class _Stepper:
+    """Gauss–Legendre steps of one crossing's coupled system (:func:`core.compiled.gauss_legendre_steps`):
+    the constant part of the system, and the inverse of the constant stage matrix for each step width."""
 
+    def __init__(self, grid: Grid):
+        crossing = grid.crossing
+        self.crossing, bridge, vehicle = crossing, crossing.bridge, crossing.vehicle
+        modes, dofs = bridge.modes, vehicle.mass.shape[0]
+        size = 2 * (modes + dofs)
+        m_vehicle = np.linalg.inv(vehicle.mass)
+        constant = np.zeros((size, size))
+        constant[:modes, modes : 2 * modes] = np.eye(modes)
+        constant[modes : 2 * modes, :modes] = -np.diag(bridge.frequencies**2)
+        constant[modes : 2 * modes, modes : 2 * modes] = -np.diag(2 * bridge.damping * bridge.frequencies)
+        constant[2 * modes : 2 * modes + dofs, 2 * modes + dofs :] = np.eye(dofs)
+        constant[2 * modes + dofs :, 2 * modes : 2 * modes + dofs] = -m_vehicle @ vehicle.stiffness
+        constant[2 * modes + dofs :, 2 * modes + dofs :] = -m_vehicle @ vehicle.damping
+        self.constant = constant
+        self.vehicle_gain = np.ascontiguousarray(m_vehicle @ vehicle.contact.T)
+        self._inverses: dict[float, np.ndarray] = {}
 
-def chunk_steps(size: int) -> int:
-    """Steps whose Gauss–Legendre matrices are built together: about CHUNK_BYTES of the ~12 arrays of
-    (steps, size, size) floats that :func:`_step_maps` holds at once."""
-    return max(16, CHUNK_BYTES // (12 * 8 * size * size))
+    def inverse(self, h: float) -> np.ndarray:
+        """(I − h (a ⊗ A₀))⁻¹ for steps of width ``h``."""
+        if h not in self._inverses:
+            size = len(self.constant)
+            self._inverses[h] = np.linalg.inv(np.eye(2 * size) - h * np.kron(_GAUSS_MATRIX, self.constant))
+        return self._inverses[h]
+
+    def __call__(self, state: np.ndarray, starts: np.ndarray, h: float, jumps: np.ndarray) -> np.ndarray:
+        """The states after steps of width ``h`` from each of ``starts``, ``jumps`` added after each."""
+        crossing = self.crossing
+        bridge, vehicle, profile, speed = crossing.bridge, crossing.vehicle, crossing.profile, crossing.speed
+        stage_times = (starts[:, None] + h * _GAUSS_NODES[None, :]).ravel()
+        positions = crossing.positions(stage_times)  # (W, 2k)
+        count = len(starts)
+        shapes = bridge.shape(positions).transpose(2, 1, 0).reshape(count, 2, vehicle.wheels, bridge.modes)
+        rates = (speed * bridge.slope(positions)).transpose(2, 1, 0).reshape(count, 2, vehicle.wheels, bridge.modes)
+        kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]
+        offsets = (kt * profile.height(positions) + ct * speed * profile.slope(positions)).T.reshape(count, 2, -1)
+        return compiled.gauss_legendre_steps(
+            np.ascontiguousarray(state, dtype=float), float(h), self.inverse(float(h)), self.constant,
+            np.ascontiguousarray(shapes), np.ascontiguousarray(rates), np.ascontiguousarray(offsets),
+            vehicle.tyre_stiffness.astype(float), vehicle.tyre_damping.astype(float),
+            np.ascontiguousarray(vehicle.contact, dtype=float), self.vehicle_gain, 1 / bridge.modal_masses,
+            vehicle.static_loads.astype(float), np.ascontiguousarray(jumps, dtype=float),
+        )  # fmt: skip
 
 
 def solve_monolithic(grid: Grid) -> list[CoupledSolution]:
@@ -331,32 +315,34 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
         else:
             inside.setdefault(index, []).append((float(time), jump))
 
+    stepper = _Stepper(grid)
     states = np.empty((steps + 1, size))
-    state = jumps[0].copy()
-    states[0] = state
-    chunk = chunk_steps(size)
-    for first in range(0, steps, chunk):
-        last = min(first + chunk, steps)
-        transition, increment = _step_maps(grid, t[first:last], np.full(last - first, dt))
-        for index in (i for i in inside if first <= i < last):  # compose the split pieces of such an interval
-            events = sorted(inside[index], key=lambda event: event[0])
-            edges = np.array([t[index], *(time for time, _ in events), t[index + 1]])
-            pieces, offsets = _step_maps(grid, edges[:-1], np.diff(edges))
-            combined, offset = pieces[0], offsets[0]
-            for (_, jump), piece, piece_offset in zip(events, pieces[1:], offsets[1:], strict=True):
-                combined, offset = piece @ combined, piece @ (offset + jump) + piece_offset
-            transition[index - first], increment[index - first] = combined, offset
-        for k in range(first, last):
-            state = transition[k - first] @ state + increment[k - first] + jumps[k + 1]
-            states[k + 1] = state
+    states[0] = jumps[0]
+    chunk = chunk_steps(modes, vehicle.wheels, size)
+    first = 0
+    for split in [*sorted(inside), steps]:
+        for start in range(first, split, chunk):  # regular steps, a chunk at a time
+            last = min(start + chunk, split)
+            states[start + 1 : last + 1] = stepper(states[start], t[start:last], dt, jumps[start + 1 : last + 1])
+        if split < steps:  # an interval with events inside: its pieces, with each event's jump between them
+            events = sorted(inside[split], key=lambda event: event[0])
+            edges = [t[split], *(time for time, _ in events), t[split + 1]]
+            state = states[split]
+            for piece, (begin, end) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+                after = events[piece][1] if piece < len(events) else jumps[split + 1]
+                state = stepper(state, np.array([begin]), end - begin, after[None])[0]
+            states[split + 1] = state
+        first = split + 1
 
-    loads = np.empty((vehicle.wheels, len(t)))
-    for first in range(0, len(t), chunk):
-        last = min(first + chunk, len(t))
-        _, _, load_gain, load_offset = _coupled_system(grid, t[first:last])
-        loads[:, first:last] = (vehicle.static_loads[None, :] + load_offset
-                                + np.einsum("tws,ts->tw", load_gain, states[first:last])).T  # fmt: skip
+    # The tyre forces: f = kt (u − A q_v) + ct (u̇ − A q̇_v), with u = r − Φ q_b the road under the deflected bridge.
+    q, q_rate = states[:, :modes].T, states[:, modes : 2 * modes].T
+    under, under_rate, _ = grid.wheel_response(q[None], q_rate[None])
+    kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]
+    contact = vehicle.contact
+    road, road_rate = grid.elevation[0] - under[0], grid.elevation_rate[0] - under_rate[0]
+    body, body_rate = contact @ states[:, 2 * modes : 2 * modes + dofs].T, contact @ states[:, 2 * modes + dofs :].T
+    loads = vehicle.static_loads[:, None] + kt * (road - body) + ct * (road_rate - body_rate)
     deflection = states[:, :modes] @ grid.point_shape[0]
-    under = np.einsum("nwk,kn->wk", grid.shapes[0], states[:, :modes])
+    under = under[0]
     return CoupledSolution(loads, deflection, under, True, 0, (), "direct solve (Gauss–Legendre, order 4)",
                            "monolithic")  # fmt: skip

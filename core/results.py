@@ -57,9 +57,10 @@ class Result:
     message : str, how the solve ended
     tol : float or None, the iteration tolerance
     guideline : Guideline or None, what the paper's guideline says of the case
-    route : str, what produced the coupled response: "average" (the paper's iteration), "anderson"
-        (its accelerated form) or "monolithic" (the direct solve); with the default update a failed
-        average falls back, and ``message`` tells the story
+    route : str, what produced the coupled response: "gmres" (the paper's fixed point by GMRES, the
+        default), "average" (the paper's iteration), "anderson" (its accelerated form) or "monolithic"
+        (the direct solve); with the default update a GMRES solve that does not converge falls back to
+        the monolithic route, and ``message`` tells the story
     effects : tuple of EffectHistory, the design effects asked for (:mod:`core.effects`), in SI units
     """
 

@@ -47,10 +47,12 @@ CITATION = (
 )
 METHOD = """
 <p>The bridge is a sum of vibration modes. Its response to the moving wheel loads is the convolution of
-each mode's impulse response with its modal force, evaluated by FFT. The vehicle is a linear
-lumped-parameter model driven by the road surface under its tyres less the bridge deflection there. The
-<b>iterative</b> route is the paper's scheme: drive the vehicle over the deflected road, recompute the
-deflection, average, and repeat until the relative change falls below the tolerance. The
+each mode's impulse response with its modal force, integrated exactly over each sampling interval. The
+vehicle is a linear lumped-parameter model driven by the road surface under its tyres less the bridge
+deflection there. The <b>iterative</b> route is the paper's scheme: drive the vehicle over the deflected
+road, recompute the deflection, and repeat until the relative change falls below the tolerance; the
+passes are combined by GMRES (the paper averaged them, which is available too), and the report's
+convergence section says which update gave the result. The
 <b>monolithic</b> route integrates all the coupled equations at once with the fourth-order
 Gauss–Legendre method. The error of ignoring interaction is
 ε(t) = (y − y<sub>in</sub>) / y<sub>st</sub> at midspan over the crossing, where y<sub>in</sub> is the
