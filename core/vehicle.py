@@ -16,6 +16,7 @@ its suspension acts directly on the road, through a massless tyre point.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -135,6 +136,30 @@ class LumpedVehicle:
         """
         return np.linalg.solve(self.mass, self.contact.T @ (self.tyre_damping * jumps))
 
+    @cached_property
+    def road_model(self) -> dict[str, np.ndarray]:
+        """The loads' state-space model in modal form (see :class:`RoadLoads`), which depends on the vehicle
+        alone: kept, since a vehicle is solved many times (a study's cases share it)."""
+        m_inv = np.linalg.inv(self.mass)
+        kt, ct, a = np.diag(self.tyre_stiffness), np.diag(self.tyre_damping), self.contact
+        stiffness, damping = self.total_stiffness(), self.total_damping()
+        dofs = len(m_inv)
+        state_matrix = np.zeros((2 * dofs, 2 * dofs))
+        state_matrix[:dofs, dofs:] = m_inv
+        state_matrix[dofs:, :dofs] = -stiffness
+        state_matrix[dofs:, dofs:] = -damping @ m_inv
+        input_matrix = np.concatenate([m_inv @ a.T @ ct, a.T @ kt - damping @ m_inv @ a.T @ ct], axis=0)
+        output_matrix = np.concatenate([-kt @ a, -ct @ a @ m_inv], axis=1)
+        poles, modes = np.linalg.eig(state_matrix)
+        return {
+            "poles": poles.astype(complex),
+            "left": (output_matrix @ modes).astype(complex),  # (wheels, states)
+            "right": np.linalg.solve(modes, input_matrix).astype(complex),  # (states, wheels)
+            "feedthrough": kt - ct @ a @ m_inv @ a.T @ ct,
+            "rate_feedthrough": ct,
+            "static_loads": self.static_loads,
+        }
+
     def load_model(self, dt: float, n: int) -> RoadLoads:
         """The wheel loads' response to surface elevations sampled every ``dt`` s."""
         return RoadLoads([self], np.array([dt]), n, batched=False)
@@ -156,27 +181,11 @@ class RoadLoads:
 
     def __init__(self, vehicles, dt: np.ndarray, n: int, batched: bool = True):
         self.batched = batched
-        m_inv = np.linalg.inv(np.stack([v.mass for v in vehicles]))
-        kt = np.stack([np.diag(v.tyre_stiffness) for v in vehicles])
-        ct = np.stack([np.diag(v.tyre_damping) for v in vehicles])
-        a = np.stack([v.contact for v in vehicles])
-        a_t = a.transpose(0, 2, 1)
-        stiffness = np.stack([v.total_stiffness() for v in vehicles])
-        damping = np.stack([v.total_damping() for v in vehicles])
-        zeros = np.zeros_like(m_inv)
-        state_matrix = np.block([[zeros, m_inv], [-stiffness, -damping @ m_inv]])
-        input_matrix = np.concatenate([m_inv @ a_t @ ct, a_t @ kt - damping @ m_inv @ a_t @ ct], axis=1)
-        output_matrix = np.concatenate([-kt @ a, -ct @ a @ m_inv], axis=2)
-        self.feedthrough = kt - ct @ a @ m_inv @ a_t @ ct  # (B, wheels, wheels)
-        self.rate_feedthrough = ct
-        self.static_loads = np.stack([v.static_loads for v in vehicles])
-
-        poles, modes = np.linalg.eig(state_matrix)  # (B, states), (B, states, states)
-        left = output_matrix @ modes  # (B, wheels, states)
-        right = np.linalg.solve(modes, input_matrix)  # (B, states, wheels)
-        self.poles = poles
-        self.left, self.right = np.ascontiguousarray(left), np.ascontiguousarray(right.astype(complex))
-        self.residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
+        models = [v.road_model for v in vehicles]
+        for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads"):
+            setattr(self, name, np.stack([model[name] for model in models]))
+        poles = self.poles
+        self.residues = self.left[:, :, None, :] * self.right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
         dt = np.asarray(dt, dtype=float)[:, None]
         # The filter from u to the loads, by recursion (core.compiled): e^{λΔt} and the hold's weights
         self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, states)
