@@ -237,17 +237,19 @@ def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehi
 @_interruptible
 @njit(cache=True)
 def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rates, point_shape, bridge, scales,
-                vehicle, left, right, feed, tol, max_iterations, restart):  # fmt: skip
+                vehicle, left, right, feed, tol, max_iterations, restart, stall):  # fmt: skip
     """GMRES on the fixed point of each case of a batch (arrays with a leading case axis), as
     :func:`core.coupling.solve_gmres` describes.
 
     Returns the loads (B, W, n), the deflection at the response point (B, n) and under the wheels
-    (B, W, n), the passes made (B,) and the residual after each pass (B, max_iterations)."""
+    (B, W, n), the passes made (B,), the residual after each pass (B, max_iterations), and whether
+    the iteration stalled (B,): a cycle of ``restart`` passes ended above ``stall`` times its start."""
     cases, wheels, n = under0.shape
     size = wheels * n
     total = 2 * size
     loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
     passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
+    stalled = np.zeros(cases, dtype=np.bool_)
     force, sharpened, z = np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128)
     complex_work = np.empty((2, n), dtype=np.complex128)
     deflection, rate, response, response_rate = (np.empty((wheels, n)), np.empty((wheels, n)), np.empty((wheels, n)),
@@ -257,7 +259,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     start_departure, start_point = np.empty((wheels, n)), np.empty(n)
     basis = np.empty((restart + 1, total))
     hessenberg, work = np.zeros((restart + 1, restart)), np.zeros((restart + 1, restart + 1))
-    step = np.zeros(restart)
+    step, combination = np.zeros(restart), np.zeros(restart + 1)
     made_departure, made_point = np.empty((restart, wheels, n)), np.empty((restart, n))
     for c in range(cases):
         weight = weights[c]
@@ -280,6 +282,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 basis[0, k] = residual[k] / beta if beta > 0 else residual[k]
             hessenberg[:, :] = 0.0
             steps = 0
+            at_start = history[c, count - 1]
             for j in range(restart):
                 _pass(basis[j], weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
                       left[c], right[c], feed[c], force, sharpened, z, complex_work, deflection, rate, response,
@@ -296,15 +299,20 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 steps = j + 1
                 # The iterate x₀ + V c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
                 _least_squares(hessenberg, beta, steps, work, step)
-                current[:] = solution
-                for i in range(steps):
-                    _add(current, step[i], basis[i])
-                current_residual[:] = 0.0
                 for row in range(steps + 1):
                     factor = beta if row == 0 else 0.0
                     for col in range(steps):
                         factor -= hessenberg[row, col] * step[col]
-                    _add(current_residual, factor, basis[row])
+                    combination[row] = factor
+                # one sweep over the basis for both: it is the memory traffic that costs
+                current[:] = solution
+                current_residual[:] = 0.0
+                for i in range(steps + 1):
+                    weight_x, weight_r = (step[i] if i < steps else 0.0), combination[i]
+                    vector = basis[i]
+                    for r in range(total):
+                        current[r] += weight_x * vector[r]
+                        current_residual[r] += weight_r * vector[r]
                 history[c, count - 1] = _measure(current, current_residual, size)
                 if history[c, count - 1] < tol or count >= max_iterations:
                     finished = True
@@ -314,6 +322,8 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 _add(start_point, step[i], made_point[i])
             solution[:] = current
             residual[:] = current_residual
+            if not finished and history[c, count - 1] > stall * at_start:
+                finished, stalled[c] = True, True  # a whole cycle gained too little: restarting will not do
         passes[c] = count
         for w in range(wheels):
             for k in range(n):
@@ -321,7 +331,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 under[c, w, k] = solution[w * n + k] + residual[w * n + k]  # G(x) = x + (G(x) − x)
         for k in range(n):
             point[c, k] = point0[c, k] - start_point[k]
-    return loads, point, under, passes, history
+    return loads, point, under, passes, history, stalled
 
 
 def warm() -> None:

@@ -147,6 +147,7 @@ def iterate(
                             tuple(residuals[i]), messages[i], route) for i in range(count)]  # fmt: skip
 
 
+_STALL = 0.5  # GMRES gives up when a cycle of KRYLOV_VECTORS passes does not halve its residual
 KRYLOV_VECTORS = 40  # kept before GMRES restarts: memory is (KRYLOV_VECTORS + 1) × 2 × wheels per sample
 
 
@@ -160,15 +161,18 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
     costs one pass. The residual recorded is the paper's, ½ max|G(Y_j) − Y_j| / max|Y_j|, at each
     iterate, and the iteration stops when it falls below ``tol``; ``max_iterations`` caps the passes.
     The loads and the deflection at the response point follow from the passes already made, by
-    linearity, so a converged solve makes no pass beyond them.
+    linearity, so a converged solve makes no pass beyond them. GMRES keeps KRYLOV_VECTORS passes
+    and then restarts; a cycle that does not halve the residual ends the solve as stalled, since
+    restarting would only crawl (slow multi-axle crossings), and the default update goes on by the
+    monolithic route.
     """
     under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
     weights = np.array([1 / crossing.bridge.frequencies.min() for crossing in grid.crossings])
     road = grid.road_loads
-    loads, deflection, under_wheels, passes, history = compiled.solve_gmres(
+    loads, deflection, under_wheels, passes, history, stalled = compiled.solve_gmres(
         grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), weights,
         grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion, road.recursion, road.left,
-        road.right, road.feeds, tol, max_iterations, max(1, min(KRYLOV_VECTORS, max_iterations)),
+        road.right, road.feeds, tol, max_iterations, max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL,
     )  # fmt: skip
     solutions = []
     for case, count in enumerate(passes):
@@ -176,6 +180,9 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
         converged = residuals[-1] < tol
         if converged:
             message = f"converged in {count} iterations (residual {residuals[-1]:.3g} < tol {tol:g})"
+        elif stalled[case]:
+            message = (f"stalled after {count} iterations (residual {residuals[-1]:.3g}, tol {tol:g}; "
+                       f"its last {KRYLOV_VECTORS} did not halve it)")  # fmt: skip
         else:
             message = f"did not converge in {count} iterations (last residual {residuals[-1]:.3g}, tol {tol:g})"
         solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, int(count),

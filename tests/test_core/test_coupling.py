@@ -142,7 +142,7 @@ def test_a_diverging_average_falls_back_and_says_which_route_gave_the_result():
     assert not paper.converged and paper.route == "average"
     fallback = simulate(case, tol=1e-8)
     assert fallback.converged and fallback.route == "monolithic"
-    assert "GMRES did not converge in 200 iterations" in fallback.message
+    assert "GMRES stalled after" in fallback.message and "the monolithic route" in fallback.message
     assert fallback.summary()["route"] == fallback.route
     direct = simulate(case, method="monolithic")
     assert np.max(np.abs(fallback.y_coupled - direct.y_coupled)) < 1e-4
