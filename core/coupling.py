@@ -171,8 +171,9 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
     road = grid.road_loads
     loads, deflection, under_wheels, passes, history, stalled = compiled.solve_gmres(
         grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), weights,
-        grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion, road.recursion, road.left,
-        road.right, road.feeds, tol, max_iterations, max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL,
+        grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion, road.recursion,
+        road.filtered_left, road.filtered_right, road.feeds, tol, max_iterations,
+        max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL,
     )  # fmt: skip
     solutions = []
     for case, count in enumerate(passes):

@@ -151,7 +151,11 @@ class LumpedVehicle:
         input_matrix = np.concatenate([m_inv @ a.T @ ct, a.T @ kt - damping @ m_inv @ a.T @ ct], axis=0)
         output_matrix = np.concatenate([-kt @ a, -ct @ a @ m_inv], axis=1)
         poles, modes = np.linalg.eig(state_matrix)
+        # LAPACK returns a complex pole's conjugate, with the conjugate eigenvector, beside it
+        upper = poles.imag > 0
+        real = poles.imag == 0
         return {
+            "filtered": np.flatnonzero(upper | real),
             "poles": poles.astype(complex),
             "left": (output_matrix @ modes).astype(complex),  # (wheels, states)
             "right": np.linalg.solve(modes, input_matrix).astype(complex),  # (states, wheels)
@@ -184,18 +188,29 @@ class RoadLoads:
         models = [v.road_model for v in vehicles]
         for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads"):
             setattr(self, name, np.stack([model[name] for model in models]))
-        poles = self.poles
         self.residues = self.left[:, :, None, :] * self.right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
+        # The filter from u to the loads, by recursion (core.compiled). The model is real, so a complex pole's
+        # conjugate adds the conjugate of its response: one of each pair is filtered, its output doubled.
+        kept = [model["filtered"] for model in models]
+        count = max(len(members) for members in kept)
+        poles = np.zeros((len(models), count), dtype=complex)
+        self.filtered_left = np.zeros((len(models), self.left.shape[1], count), dtype=complex)
+        self.filtered_right = np.zeros((len(models), count, self.right.shape[2]), dtype=complex)
+        for case, (model, members) in enumerate(zip(models, kept, strict=True)):  # padded with silent poles
+            factor = np.where(np.abs(model["poles"][members].imag) > 0, 2.0, 1.0)
+            poles[case, : len(members)] = model["poles"][members]
+            self.filtered_left[case, :, : len(members)] = model["left"][:, members] * factor
+            self.filtered_right[case, : len(members)] = model["right"][members]
         dt = np.asarray(dt, dtype=float)[:, None]
-        # The filter from u to the loads, by recursion (core.compiled): e^{λΔt} and the hold's weights
-        self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, states)
+        self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, filtered poles)
         self.feeds = np.stack([self.feedthrough, self.rate_feedthrough], axis=1)  # (B, 2, wheels, wheels)
 
     def take(self, members: np.ndarray) -> RoadLoads:
         """The same loads model restricted to the cases ``members``."""
         taken = object.__new__(RoadLoads)
         taken.__dict__.update(self.__dict__)
-        for name in ("feedthrough", "rate_feedthrough", "static_loads", "poles", "residues", "left", "right"):
+        for name in ("feedthrough", "rate_feedthrough", "static_loads", "poles", "residues", "left", "right",
+                     "filtered_left", "filtered_right"):
             setattr(taken, name, getattr(self, name)[members])
         taken.recursion, taken.feeds = self.recursion[members], self.feeds[members]
         return taken
@@ -214,7 +229,8 @@ class RoadLoads:
         """The loads' departure from static (..., wheels, n); linear in u and u̇."""
         u = np.ascontiguousarray(self._batch(elevation), dtype=float)
         u_rate = np.ascontiguousarray(self._batch(elevation_rate), dtype=float)
-        loads = compiled.vehicle_departures(u, u_rate, self.recursion, self.left, self.right, self.feeds)
+        loads = compiled.vehicle_departures(u, u_rate, self.recursion, self.filtered_left, self.filtered_right,
+                                            self.feeds)  # fmt: skip
         return self._unbatch(loads)
 
     def steps(self, t: np.ndarray, rises: np.ndarray, times: np.ndarray) -> np.ndarray:
