@@ -325,10 +325,6 @@ class Grid:
         rises = np.broadcast_to(rise[:, None], times.shape)
         return self.road_loads(continuous, self.elevation_rate) + self.road_loads.steps(self.t, rises, times)
 
-    def modal_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Modal coordinates q_n and their rates (B, modes, n) under wheel ``loads`` (B, W, n) in N."""
-        return self.modal_states(loads)[1:]
-
     def modal_states(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``."""
         return compiled.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes, *self.bridge_recursion)
