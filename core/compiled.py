@@ -43,27 +43,21 @@ def _interruptible(kernel):
 
 
 @njit(cache=True)
-def _sharpen(samples, out):
-    """``out = g − Δ²g / 12`` at interior samples (see :func:`core.convolution._sharpen`)."""
+def _recursion(samples, a, h, b, z):
+    """``z`` = the first-order-hold convolution of ``samples`` with e^{λt}, a = e^{λΔt} (see above), the
+    samples sharpened on the way: g − Δ²g / 12 at interior samples (see :func:`core.convolution._sharpen`)."""
     n = samples.shape[0]
-    out[0] = samples[0]
-    out[n - 1] = samples[n - 1]
-    for k in range(1, n - 1):
-        out[k] = samples[k] - (samples[k + 1] - 2.0 * samples[k] + samples[k - 1]) / 12.0
-
-
-@njit(cache=True)
-def _recursion(sharpened, a, h, b, z):
-    """``z`` = the first-order-hold convolution of ``sharpened`` with e^{λt}, a = e^{λΔt} (see above)."""
-    u = -h * sharpened[0]
-    for k in range(sharpened.shape[0]):
-        g = sharpened[k]
+    u = -h * samples[0]
+    for k in range(n):
+        g = samples[k]
+        if 0 < k < n - 1:
+            g -= (samples[k + 1] - 2.0 * samples[k] + samples[k - 1]) / 12.0
         z[k] = h * g + u
         u = a * (u + b * g)
 
 
 @njit(cache=True)
-def _vehicle_departure(deflection, rate, vehicle, left, right, feed, sharpened, combined, z, out):
+def _vehicle_departure(deflection, rate, vehicle, left, right, feed, combined, z, out):
     """The wheel loads' departure from static (W, n) when the surface under each tyre is lowered by
     ``deflection`` with ``rate`` (see :meth:`core.vehicle.RoadLoads.dynamic`). ``vehicle`` holds the
     poles' e^{λΔt}, head and body weights (3, states); each pole s is driven by Σ_i right[s, i] u_i and
@@ -76,8 +70,7 @@ def _vehicle_departure(deflection, rate, vehicle, left, right, feed, sharpened, 
             weight = right[s, i]
             for k in range(n):
                 combined[k] += weight * deflection[i, k]
-        _sharpen(combined, sharpened)
-        _recursion(sharpened, vehicle[0, s], vehicle[1, s], vehicle[2, s], z)
+        _recursion(combined, vehicle[0, s], vehicle[1, s], vehicle[2, s], z)
         for o in range(wheels):
             weight = left[o, s]
             for k in range(n):
@@ -102,8 +95,7 @@ def _modal_force(loads, shapes, inverse_mass, m, force):
 
 
 @njit(cache=True)
-def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, force, sharpened, z, under,
-                     under_rate, point):  # fmt: skip
+def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, force, z, under, under_rate, point):
     """Deflection under the wheels, its rate and at the response point (see
     :meth:`core.crossing.Grid.bridge_response`) for wheel ``loads`` (W, n). ``bridge`` holds the
     modes' λ, e^{λΔt}, head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes)."""
@@ -113,8 +105,7 @@ def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, fo
     point[:] = 0.0
     for m in range(modes):
         _modal_force(loads, shapes, scales[0, m], m, force)
-        _sharpen(force, sharpened)
-        _recursion(sharpened, bridge[1, m], bridge[2, m], bridge[3, m], z)
+        _recursion(force, bridge[1, m], bridge[2, m], bridge[3, m], z)
         scale, lam, at = scales[1, m], bridge[0, m], point_shape[m]
         for k in range(n):
             zk = z[k] * scale
@@ -131,10 +122,9 @@ def vehicle_departures(deflection, rate, vehicle, left, right, feed):
     """:func:`_vehicle_departure` of each case of a batch: arrays with a leading case axis."""
     cases, wheels, n = deflection.shape
     out = np.empty((cases, wheels, n))
-    sharpened, combined, z = (np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128),
-                              np.empty(n, dtype=np.complex128))  # fmt: skip
+    combined, z = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
     for c in range(cases):
-        _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], sharpened, combined, z,
+        _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], combined, z,
                            out[c])  # fmt: skip
     return out
 
@@ -145,12 +135,11 @@ def modal_states(loads, shapes, bridge, scales):
     """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n)."""
     cases, modes, wheels, n = shapes.shape
     forces, q, q_rate = np.empty((cases, modes, n)), np.empty((cases, modes, n)), np.empty((cases, modes, n))
-    sharpened, z = np.empty(n), np.empty(n, dtype=np.complex128)
+    z = np.empty(n, dtype=np.complex128)
     for c in range(cases):
         for m in range(modes):
             _modal_force(loads[c], shapes[c], scales[c, 0, m], m, forces[c, m])
-            _sharpen(forces[c, m], sharpened)
-            _recursion(sharpened, bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], z)
+            _recursion(forces[c, m], bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], z)
             for k in range(n):
                 zk = z[k] * scales[c, 1, m]
                 q[c, m, k] = zk.imag
@@ -164,10 +153,10 @@ def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
     """:func:`_bridge_response` of each case of a batch: (B, W, n), (B, W, n) and (B, n)."""
     cases, modes, wheels, n = shapes.shape
     under, under_rate, point = np.empty((cases, wheels, n)), np.empty((cases, wheels, n)), np.empty((cases, n))
-    force, sharpened, z = np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128)
+    force, z = np.empty(n), np.empty(n, dtype=np.complex128)
     for c in range(cases):
-        _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], force,
-                         sharpened, z, under[c], under_rate[c], point[c])  # fmt: skip
+        _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], force, z,
+                         under[c], under_rate[c], point[c])  # fmt: skip
     return under, under_rate, point
 
 
@@ -216,7 +205,7 @@ def _add(target, factor, source):
 
 @njit(cache=True)
 def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, force,
-          sharpened, z, complex_work, deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
+          z, complex_work, deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
     """One pass of the paper's scheme on ``vector`` = [Y, Ẏ/ω₁]: ``image`` = (I + B V) v, with the loads'
     departure V v and the response-point deflection of B V v."""
     wheels, n = deflection.shape
@@ -225,8 +214,8 @@ def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehi
         for k in range(n):
             deflection[w, k] = vector[w * n + k]
             rate[w, k] = vector[size + w * n + k] / weight
-    _vehicle_departure(deflection, rate, vehicle, left, right, feed, complex_work[0], complex_work[1], z, departure)
-    _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, force, sharpened, z, response,
+    _vehicle_departure(deflection, rate, vehicle, left, right, feed, complex_work, z, departure)
+    _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, force, z, response,
                      response_rate, point)  # fmt: skip
     for w in range(wheels):
         for k in range(n):
@@ -250,8 +239,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
     passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
     stalled = np.zeros(cases, dtype=np.bool_)
-    force, sharpened, z = np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128)
-    complex_work = np.empty((2, n), dtype=np.complex128)
+    force, z, complex_work = np.empty(n), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
     deflection, rate, response, response_rate = (np.empty((wheels, n)), np.empty((wheels, n)), np.empty((wheels, n)),
                                                  np.empty((wheels, n)))  # fmt: skip
     fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
@@ -269,7 +257,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 fixed[size + w * n + k] = weight * rate0[c, w, k]
         solution[:] = fixed
         _pass(solution, weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
-              left[c], right[c], feed[c], force, sharpened, z, complex_work, deflection, rate, response,
+              left[c], right[c], feed[c], force, z, complex_work, deflection, rate, response,
               response_rate, image, start_departure, start_point)  # fmt: skip
         for k in range(total):
             residual[k] = fixed[k] - image[k]
@@ -285,7 +273,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
             at_start = history[c, count - 1]
             for j in range(restart):
                 _pass(basis[j], weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
-                      left[c], right[c], feed[c], force, sharpened, z, complex_work, deflection, rate, response,
+                      left[c], right[c], feed[c], force, z, complex_work, deflection, rate, response,
                       response_rate, image, made_departure[j], made_point[j])  # fmt: skip
                 count += 1
                 for i in range(j + 1):  # modified Gram–Schmidt
