@@ -109,7 +109,7 @@ class SweepTable:
 
 SWEEPABLE = (*NONDIMENSIONAL, "seed")
 PHYSICAL_COLUMNS = ("speed_kmh", "vehicle_mass_t", "step_mm")  # added by the command line, in these units
-TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.5–1 s of solving (benchmarks/bench_dask.py)
+TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.26 s of solving (benchmarks/bench_dask.py)
 
 
 @dataclass(frozen=True, eq=False)
