@@ -96,8 +96,8 @@ class Crossing:
         Uses the modal model itself, so the quasi-static response tends to exactly 1.
         """
         bridge = self.bridge
-        at_point = bridge.shape(np.array([self.response_point]))[:, 0] / (bridge.modal_masses * bridge.frequencies**2)
-        shapes = _static_sweep(bridge, self.vehicle.axle_offsets, self.response_point)
+        shapes, at_point = _static_sweep(bridge, self.vehicle.axle_offsets, self.response_point)
+        at_point = at_point / (bridge.modal_masses * bridge.frequencies**2)
         largest = float(np.max(np.abs(np.einsum("n,nwk,w->k", at_point, shapes, self.vehicle.static_loads))))
         if not largest > 0:
             raise ValueError(
@@ -206,22 +206,29 @@ class Crossing:
 _SWEPT: dict = {}  # _static_sweep's shapes, by the bridge's shapes, the axles and the response point
 
 
-def _static_sweep(bridge: ModalBridge, offsets: np.ndarray, point: float) -> np.ndarray:
+def _static_sweep(bridge: ModalBridge, offsets: np.ndarray, point: float) -> tuple[np.ndarray, np.ndarray]:
     """φ_n under each wheel (modes, wheels, k) as the vehicle's leading wheel sweeps the deck, and with each
-    wheel at the response point: where the static deflection there may peak. Kept for alike bridges and
-    vehicles, as every case of a study has them."""
+    wheel at the response point: where the static deflection there may peak; and φ_n at the point. Kept for
+    alike bridges and vehicles, as every case of a study has them."""
     key = getattr(bridge.shape, "key", None)
     known = None if key is None else (key, offsets.tobytes(), point)
     if known is not None and known in _SWEPT:
         return _SWEPT[known]
     sweep = np.linspace(0, bridge.span + offsets.max(), 2001)
     lead = np.concatenate([sweep, point + offsets])
-    shapes = bridge.shape(lead[None, :] - offsets[:, None])
+    swept = bridge.shape(lead[None, :] - offsets[:, None]), bridge.shape(np.array([point]))[:, 0]
     if known is not None:
         if len(_SWEPT) >= 16:
             _SWEPT.clear()
-        _SWEPT[known] = shapes
-    return shapes
+        _SWEPT[known] = swept
+    return swept
+
+
+def _point_shape(crossing: Crossing) -> np.ndarray:
+    """φ_n at the crossing's response point; kept with the static sweep for alike bridges."""
+    if getattr(crossing.bridge.shape, "key", None) is None:
+        return crossing.bridge.shape(np.array([crossing.response_point]))[:, 0]
+    return _static_sweep(crossing.bridge, crossing.vehicle.axle_offsets, crossing.response_point)[1]
 
 
 def _per_case(functions, x: np.ndarray) -> np.ndarray:
@@ -263,8 +270,7 @@ class Grid:
         self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
         self.shapes = _per_case([b.shape for b in bridges], self.positions)  # (B, M, W, n)
         self.shape_rates = speeds[:, None, None, None] * _per_case([b.slope for b in bridges], self.positions)
-        self.point_shape = np.stack([b.shape(np.array([c.response_point]))[:, 0]
-                                     for b, c in zip(bridges, self.crossings, strict=True)])  # fmt: skip
+        self.point_shape = np.stack([_point_shape(c) for c in self.crossings])
         self.modal_masses = np.stack([b.modal_masses for b in bridges])
         frequencies, damping = np.stack([b.frequencies for b in bridges]), np.stack([b.damping for b in bridges])
         # the modes' recursion (core.compiled): the bridge's part of every pass
