@@ -126,6 +126,10 @@ class LumpedVehicle:
 
     def natural_frequencies(self) -> np.ndarray:
         """Undamped natural frequencies on rigid ground (rad/s), ascending."""
+        return self._natural_frequencies.copy()
+
+    @cached_property
+    def _natural_frequencies(self) -> np.ndarray:
         eigenvalues = np.linalg.eigvals(np.linalg.solve(self.mass, self.total_stiffness()))
         return np.sort(np.sqrt(np.abs(eigenvalues.real)))
 
