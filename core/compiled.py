@@ -324,11 +324,14 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
 
 def warm() -> None:
     """Compile every kernel now (or load it from numba's cache): the first solve after an install
-    otherwise waits for the compiler, about 15 s on two cores."""
+    otherwise waits for the compiler, about 15–25 s on two cores."""
     from .case import Case
     from .simulate import simulate
 
-    simulate(Case(alpha=0.2, modes=1))
+    small = Case(alpha=0.2, modes=1)
+    simulate(small)  # GMRES, and the uncoupled responses
+    simulate(small, update="average", max_iterations=1)  # the bridge's pass on its own
+    simulate(small, method="monolithic")  # the Gauss–Legendre steps
 
 
 @njit(cache=True)
