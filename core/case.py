@@ -352,10 +352,7 @@ class Case:
     def _bridge(self) -> ModalBridge:
         if self.modes_table is not None:
             return self.modes_table.bridge(self.zeta_b)
-        if len(self.spans) > 1:
-            lengths = [self.span * share for share in self.spans]
-            return ModalBridge.continuous(lengths, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
-        return ModalBridge.simply_supported(self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
+        return _beam(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
 
     def scenario(self):
         """This case as a physical :class:`core.scenario.Scenario` (which builds it back exactly)."""
@@ -419,3 +416,13 @@ def _library_vehicle(kind: str, gravity: float, mass: float, omega_v: float, zet
     if kind == "sdof":
         return LumpedVehicle.sdof(mass, omega_v, zeta_v, gravity)
     return scaled(vehicle(kind, gravity), mass, omega_v, zeta_v)
+
+
+@lru_cache(maxsize=256)
+def _beam(spans: tuple[float, ...], span: float, mass_per_length: float, omega_1: float, zeta_b: float,
+          modes: int) -> ModalBridge:  # fmt: skip
+    """A simply supported or continuous beam; kept, since the cases of a study mostly share it. Bridges are
+    never modified once built."""
+    if len(spans) > 1:
+        return ModalBridge.continuous([span * share for share in spans], mass_per_length, omega_1, zeta_b, modes)
+    return ModalBridge.simply_supported(span, mass_per_length, omega_1, zeta_b, modes)
