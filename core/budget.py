@@ -6,9 +6,9 @@ about 256 + 64·wheels + 48·modes + 64·modes·wheels bytes (the grid: position
 each wheel, the mode shapes and their rates under each wheel, the uncoupled modal responses), plus
 8·(122·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
 of them) or 480·wheels for the Anderson history, and for the monolithic route 24·states for its
-state history and 32 MB for its chunk of step matrices. The coefficients were checked against peak
-RSS measured on every route (tests/test_core/test_memory_bound.py); the estimate covers the worst
-case, every Krylov vector used.
+state history and 32 MB for a chunk of steps' stage shapes and their temporaries. The coefficients
+were checked against peak RSS measured on every route (tests/test_core/test_memory_bound.py); the
+estimate covers the worst case, every Krylov vector used.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ _PER_MODE_WHEEL = 64
 _PER_WHEEL_ANDERSON = 480
 _PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS)  # the basis (deflection and rate), each pass's loads
 _GMRES = 8 * KRYLOV_VECTORS  # each pass's deflection at the response point
-_MONOLITHIC = 32 * 2**20  # a chunk of step matrices and its temporaries (core.coupling.CHUNK_BYTES)
+_MONOLITHIC = 32 * 2**20  # a chunk of steps' stage shapes and their temporaries (core.coupling.CHUNK_BYTES)
 _PER_STATE = 24  # the monolithic route's state history, per sample and state
 
 

@@ -322,18 +322,6 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     return loads, point, under, passes, history, stalled
 
 
-def warm() -> None:
-    """Compile every kernel now (or load it from numba's cache): the first solve after an install
-    otherwise waits for the compiler, about 15–25 s on two cores."""
-    from .case import Case
-    from .simulate import simulate
-
-    small = Case(alpha=0.2, modes=1)
-    simulate(small)  # GMRES, and the uncoupled responses
-    simulate(small, update="average", max_iterations=1)  # the bridge's pass on its own
-    simulate(small, method="monolithic")  # the Gauss–Legendre steps
-
-
 @njit(cache=True)
 def _multiply(matrix, vector, out):
     """out = matrix @ vector."""
@@ -372,7 +360,7 @@ def _solve_small(matrix, rhs, out):
 
 @_interruptible
 @njit(cache=True)
-def gauss_legendre_steps(state, h, inverse, constant, shapes, shape_rates, offsets, tyre_stiffness, tyre_damping,
+def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, offsets, tyre_stiffness, tyre_damping,
                          contact, vehicle_gain, inverse_masses, static_loads, jumps):  # fmt: skip
     """Advance the coupled state ``state`` (s,) over len(shapes) steps of width ``h`` with the two-stage
     Gauss–Legendre method (see :func:`core.coupling.solve_monolithic`); returns the states after each
@@ -381,16 +369,14 @@ def gauss_legendre_steps(state, h, inverse, constant, shapes, shape_rates, offse
     The system is ẋ = (A₀ + G(t) F(t)) x + b(t), A₀ constant, and the wheel loads couple it through
     rank W: G (s × W) feeds the loads to the bridge's and the vehicle's accelerations, F (W × s) makes
     the loads' departure from the state. So the stage matrix is L₀ − U V with L₀ = I − h (a ⊗ A₀)
-    constant, and each step solves it by the Woodbury identity with ``inverse`` = L₀⁻¹: O(s²) work per
-    step, not O(s³). ``shapes`` and ``shape_rates`` (k, 2, W, M) hold φ_n and dφ_n/dt under each wheel
-    at the two stage times, ``offsets`` (k, 2, W) the tyres' forces from the road there (N);
-    ``vehicle_gain`` (D, W) is M_v⁻¹ Aᵀ.
+    constant (``a`` the method's matrix), and each step solves it by the Woodbury identity with
+    ``inverse`` = L₀⁻¹: O(s²) work per step, not O(s³). ``shapes`` and ``shape_rates`` (k, 2, W, M)
+    hold φ_n and dφ_n/dt under each wheel at the two stage times, ``offsets`` (k, 2, W) the tyres'
+    forces from the road there (N); ``vehicle_gain`` (D, W) is M_v⁻¹ Aᵀ.
     """
     steps, _, wheels, modes = shapes.shape
     size = state.shape[0]
     dofs = contact.shape[1]
-    root3 = np.sqrt(3.0)
-    a = np.array([[0.25, 0.25 - root3 / 6], [0.25 + root3 / 6, 0.25]])
     # C_j = Σ_i a_ij L₀⁻¹[:, block i]: how stage j's forcing reaches the stage values
     columns = np.zeros((2, 2 * size, size))
     for j in range(2):
@@ -484,3 +470,15 @@ def gauss_legendre_steps(state, h, inverse, constant, shapes, shape_rates, offse
             x[r] += 0.5 * h * step[r] + jumps[k, r]
         out[k] = x
     return out
+
+
+def warm() -> None:
+    """Compile every kernel now (or load it from numba's cache): the first solve after an install
+    otherwise waits for the compiler, about 14 s on two cores."""
+    from .case import Case
+    from .simulate import simulate
+
+    small = Case(alpha=0.2, modes=1)
+    simulate(small)  # GMRES, and the uncoupled responses
+    simulate(small, update="average", max_iterations=1)  # the bridge's pass on its own
+    simulate(small, method="monolithic")  # the Gauss–Legendre steps

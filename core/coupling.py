@@ -131,15 +131,14 @@ def iterate(
                 leaving[j] = True
             elif value < tol:
                 converged[case], leaving[j] = True, True
-                messages[case] = f"converged in {iteration} iterations (residual {value:.3g} < tol {tol:g})"
+                messages[case] = _converged(iteration, value, tol)
         if leaving.any():
             active = active[~leaving]
             if not len(active):
                 break
             sub = grid.take(active)
     for case in active:
-        messages[case] = (f"did not converge in {max_iterations} iterations "
-                          f"(last residual {residuals[case][-1]:.3g}, tol {tol:g})")  # fmt: skip
+        messages[case] = _not_converged(max_iterations, residuals[case][-1], tol)
     loads = grid.loads_on(deflection, rate)
     under, _, at_point = grid.bridge_response(loads)
     route = "anderson" if update == "anderson" else "average"
@@ -180,15 +179,23 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
         residuals = tuple(float(value) for value in history[case, :count])
         converged = residuals[-1] < tol
         if converged:
-            message = f"converged in {count} iterations (residual {residuals[-1]:.3g} < tol {tol:g})"
+            message = _converged(count, residuals[-1], tol)
         elif stalled[case]:
             message = (f"stalled after {count} iterations (residual {residuals[-1]:.3g}, tol {tol:g}; "
                        f"its last {KRYLOV_VECTORS} did not halve it)")  # fmt: skip
         else:
-            message = f"did not converge in {count} iterations (last residual {residuals[-1]:.3g}, tol {tol:g})"
+            message = _not_converged(count, residuals[-1], tol)
         solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, int(count),
                                          residuals, message, "gmres"))  # fmt: skip
     return solutions
+
+
+def _converged(iterations: int, residual: float, tol: float) -> str:
+    return f"converged in {iterations} iterations (residual {residual:.3g} < tol {tol:g})"
+
+
+def _not_converged(iterations: int, residual: float, tol: float) -> str:
+    return f"did not converge in {iterations} iterations (last residual {residual:.3g}, tol {tol:g})"
 
 
 _ANDERSON_DEPTH = 5
@@ -280,7 +287,7 @@ class _Stepper:
         kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]
         offsets = (kt * profile.height(positions) + ct * speed * profile.slope(positions)).T.reshape(count, 2, -1)
         return compiled.gauss_legendre_steps(
-            np.ascontiguousarray(state, dtype=float), float(h), self.inverse(float(h)), self.constant,
+            np.ascontiguousarray(state, dtype=float), float(h), _GAUSS_MATRIX, self.inverse(float(h)), self.constant,
             np.ascontiguousarray(shapes), np.ascontiguousarray(rates), np.ascontiguousarray(offsets),
             vehicle.tyre_stiffness.astype(float), vehicle.tyre_damping.astype(float),
             np.ascontiguousarray(vehicle.contact, dtype=float), self.vehicle_gain, 1 / bridge.modal_masses,
@@ -292,9 +299,10 @@ def solve_monolithic(grid: Grid) -> list[CoupledSolution]:
     """Integrate the coupled equations of each case of ``grid`` with the Gauss–Legendre method.
 
     A step at entry reaches each wheel at its own time; an interval in which that
-    falls is split there, so that the impulse is applied when it happens. The step
-    matrices are built a chunk of steps at a time, so memory grows with the samples
-    times the states, not with their square. Every mode is integrated, the quasi-static
+    falls is split there, so that the impulse is applied when it happens. The stages'
+    shapes are evaluated a chunk of steps at a time, and each step's stage system is
+    solved by the Woodbury identity (:func:`core.compiled.gauss_legendre_steps`), so
+    memory grows with the samples times the states, not with their square. Every mode is integrated, the quasi-static
     ones too: the method is A-stable, and with the forcing resolved they follow it.
     """
     return [_solve_monolithic(grid.take(np.array([i]))) for i in range(len(grid))]

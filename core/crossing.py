@@ -263,7 +263,6 @@ class Grid:
         self.t = t  # (B, n)
         self.entry = entry  # index of t = 0: the samples before it are the approach
         self.dt = t[:, 1] - t[:, 0]
-        n = t.shape[1]
         bridges = [c.bridge for c in self.crossings]
         speeds = np.array([c.speed for c in self.crossings])
         offsets = np.stack([c.vehicle.axle_offsets for c in self.crossings])
@@ -280,7 +279,7 @@ class Grid:
         self.elevation_rate = speeds[:, None, None] * np.stack(
             [p.slope(x) for p, x in zip(profiles, self.positions, strict=True)]
         )
-        self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt, n)
+        self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt)
         self.initial_loads = self._initial_loads()
 
     @classmethod

@@ -168,9 +168,9 @@ class LumpedVehicle:
             "static_loads": self.static_loads,
         }
 
-    def load_model(self, dt: float, n: int) -> RoadLoads:
+    def load_model(self, dt: float) -> RoadLoads:
         """The wheel loads' response to surface elevations sampled every ``dt`` s."""
-        return RoadLoads([self], np.array([dt]), n, batched=False)
+        return RoadLoads([self], np.array([dt]), batched=False)
 
 
 class RoadLoads:
@@ -187,19 +187,20 @@ class RoadLoads:
     first; built by :meth:`LumpedVehicle.load_model`, arrays have no case axis.
     """
 
-    def __init__(self, vehicles, dt: np.ndarray, n: int, batched: bool = True):
+    def __init__(self, vehicles, dt: np.ndarray, batched: bool = True):
         self.batched = batched
         models = [v.road_model for v in vehicles]
-        for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads"):
+        for name in ("poles", "feedthrough", "rate_feedthrough", "static_loads"):
             setattr(self, name, np.stack([model[name] for model in models]))
-        self.residues = self.left[:, :, None, :] * self.right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
+        left, right = np.stack([model["left"] for model in models]), np.stack([model["right"] for model in models])
+        self.residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
         # The filter from u to the loads, by recursion (core.compiled). The model is real, so a complex pole's
         # conjugate adds the conjugate of its response: one of each pair is filtered, its output doubled.
         kept = [model["filtered"] for model in models]
         count = max(len(members) for members in kept)
         poles = np.zeros((len(models), count), dtype=complex)
-        self.filtered_left = np.zeros((len(models), self.left.shape[1], count), dtype=complex)
-        self.filtered_right = np.zeros((len(models), count, self.right.shape[2]), dtype=complex)
+        self.filtered_left = np.zeros((len(models), left.shape[1], count), dtype=complex)
+        self.filtered_right = np.zeros((len(models), count, right.shape[2]), dtype=complex)
         for case, (model, members) in enumerate(zip(models, kept, strict=True)):  # padded with silent poles
             factor = np.where(np.abs(model["poles"][members].imag) > 0, 2.0, 1.0)
             poles[case, : len(members)] = model["poles"][members]
@@ -210,13 +211,10 @@ class RoadLoads:
         self.feeds = np.stack([self.feedthrough, self.rate_feedthrough], axis=1)  # (B, 2, wheels, wheels)
 
     def take(self, members: np.ndarray) -> RoadLoads:
-        """The same loads model restricted to the cases ``members``."""
+        """The same loads model restricted to the cases ``members``: every array has the case axis first."""
         taken = object.__new__(RoadLoads)
-        taken.__dict__.update(self.__dict__)
-        for name in ("feedthrough", "rate_feedthrough", "static_loads", "poles", "residues", "left", "right",
-                     "filtered_left", "filtered_right"):
-            setattr(taken, name, getattr(self, name)[members])
-        taken.recursion, taken.feeds = self.recursion[members], self.feeds[members]
+        taken.__dict__.update({name: value[members] if isinstance(value, np.ndarray) else value
+                               for name, value in self.__dict__.items()})  # fmt: skip
         return taken
 
     def _batch(self, array):

@@ -36,7 +36,7 @@ def test_the_modal_recursion_equals_the_fft_convolution(frequency, damping, dt, 
 def test_the_vehicles_recursion_equals_the_fft_convolution(name):
     vehicle = vehicles.vehicle(name)
     n, dt = 500, 2e-3
-    loads = vehicle.load_model(dt, n)
+    loads = vehicle.load_model(dt)
     rng = np.random.default_rng(3)
     u, u_rate = rng.standard_normal((vehicle.wheels, n)) * 1e-3, rng.standard_normal((vehicle.wheels, n)) * 1e-2
     kernel, start = exponential_kernels(loads.poles, np.array([[dt]]), n)

@@ -46,7 +46,7 @@ def test_free_decay_after_the_step_falls_by_the_logarithmic_decrement():
     period = 2 * np.pi / (omega * np.sqrt(1 - zeta**2))
     per_period = 64
     n = 6 * per_period
-    loads = vehicle.load_model(period / per_period, n)
+    loads = vehicle.load_model(period / per_period)
     rise = np.full((1, n), 0.01)
     dynamic = loads(rise, np.zeros((1, n)))[0] - vehicle.weight
     decay = np.exp(-zeta * omega * period)  # one damped period later, every value has decayed by this
