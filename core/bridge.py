@@ -342,11 +342,26 @@ class _SineShapes:
     def __call__(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         on_span = (x >= 0) & (x <= self.span)
-        phase = np.multiply.outer(self.wavenumbers, x)
+        if self.harmonic:  # e^{i n k₁ x} by rotation: one sine and one cosine per point, not one per mode
+            first = self.wavenumbers[0] * np.where(on_span, x, 0.0)
+            turn, values = np.exp(1j * first), np.empty((len(self.wavenumbers), *x.shape), dtype=complex)
+            values[0] = turn
+            for n in range(1, len(values)):
+                np.multiply(values[n - 1], turn, out=values[n])
+            sines, cosines = values.imag, values.real
+        else:
+            phase = np.multiply.outer(self.wavenumbers, x)
+            sines, cosines = (np.sin(phase), None) if not self.slope else (None, np.cos(phase))
         if not self.slope:
-            return np.where(on_span, np.sin(phase), 0.0)
+            return np.where(on_span, sines, 0.0)
         factor = self.wavenumbers.reshape(-1, *[1] * np.ndim(x))
-        return np.where(on_span, factor * np.cos(phase), 0.0)
+        return np.where(on_span, factor * cosines, 0.0)
+
+    @functools.cached_property
+    def harmonic(self) -> bool:
+        """k_n = n k₁ (to rounding), as on one simply supported span."""
+        steps = self.wavenumbers[0] * np.arange(1, len(self.wavenumbers) + 1)
+        return bool(np.allclose(self.wavenumbers, steps, rtol=1e-13, atol=0))
 
 
 class _SplineShapes:

@@ -4,8 +4,8 @@ A case is refused up front, with the cause and the way out, when its estimated p
 exceeds the budget. The estimate is linear in the samples, as the solvers are: per time sample
 about 256 + 64·wheels + 48·modes + 64·modes·wheels bytes (the grid: positions, road and loads under
 each wheel, the mode shapes and their rates under each wheel, the uncoupled modal responses), plus
-8·(122·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
-of them) or 480·wheels for the Anderson history, and for the monolithic route 24·states for its
+8·(128·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
+of them) and the march's window vectors or 480·wheels for the Anderson history, and for the monolithic route 24·states for its
 state history and 32 MB for a chunk of steps' stage shapes and their temporaries. The coefficients
 were checked against peak RSS measured on every route (tests/test_core/test_memory_bound.py); the
 estimate covers the worst case, every Krylov vector used.
@@ -23,7 +23,8 @@ _PER_WHEEL = 64
 _PER_MODE = 48
 _PER_MODE_WHEEL = 64
 _PER_WHEEL_ANDERSON = 480
-_PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS)  # the basis (deflection and rate), each pass's loads
+# the basis (deflection and rate), each pass's loads, and the march's three window vectors (deflection and rate)
+_PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS + 6)
 _GMRES = 8 * KRYLOV_VECTORS  # each pass's deflection at the response point
 _MONOLITHIC = 32 * 2**20  # a chunk of steps' stage shapes and their temporaries (core.coupling.CHUNK_BYTES)
 _PER_STATE = 24  # the monolithic route's state history, per sample and state
@@ -64,7 +65,7 @@ def cost(crossing, method: str = "iterative", update: str = "auto", time_step: f
     states = 2 * (modes + crossing.vehicle.mass.shape[0])
     per_sample = _PER_SAMPLE + _PER_WHEEL * wheels + _PER_MODE * modes + _PER_MODE_WHEEL * modes * wheels
     anderson = method == "iterative" and update == "anderson"
-    gmres = method == "iterative" and update in ("gmres", "auto")
+    gmres = method == "iterative" and update in ("march", "gmres", "auto")
     monolithic = method == "monolithic" or update == "auto"
     per_sample += _PER_WHEEL_ANDERSON * wheels if anderson else 0
     per_sample += _PER_WHEEL_GMRES * wheels + _GMRES if gmres else 0

@@ -43,51 +43,60 @@ def _interruptible(kernel):
 
 
 @njit(cache=True)
-def _recursion(samples, a, h, b, z):
-    """``z`` = the first-order-hold convolution of ``samples`` with e^{λt}, a = e^{λΔt} (see above), the
-    samples sharpened on the way: g − Δ²g / 12 at interior samples (see :func:`core.convolution._sharpen`)."""
-    n = samples.shape[0]
-    u = -h * samples[0]
-    for k in range(n):
+def _recursion(samples, lo, hi, a, h, b, u, z, mark):
+    """``z`` over [lo, hi) = the first-order-hold convolution of ``samples`` with e^{λt}, a = e^{λΔt} (see
+    above), entered with the state ``u`` (at lo = 0 the convolution starts, and ``u`` is not used). The
+    samples are sharpened on the way, g − Δ²g / 12 inside the window (see :func:`core.convolution._sharpen`),
+    which reads samples[lo − 1]. Returns the state on reaching sample ``mark`` (lo < mark ≤ hi)."""
+    if lo == 0:
+        u = -h * samples[0]
+    marked = u
+    for k in range(lo, hi):
         g = samples[k]
-        if 0 < k < n - 1:
+        if 0 < k < hi - 1:
             g -= (samples[k + 1] - 2.0 * samples[k] + samples[k - 1]) / 12.0
         z[k] = h * g + u
         u = a * (u + b * g)
+        if k + 1 == mark:
+            marked = u
+    return marked
 
 
 @njit(cache=True)
-def _vehicle_departure(deflection, rate, vehicle, left, right, feed, combined, z, out):
-    """The wheel loads' departure from static (W, n) when the surface under each tyre is lowered by
-    ``deflection`` with ``rate`` (see :meth:`core.vehicle.RoadLoads.dynamic`). ``vehicle`` holds the
-    poles' e^{λΔt}, head and body weights (3, states); each pole s is driven by Σ_i right[s, i] u_i and
-    loads wheel o by Re(left[o, s] z_s); ``feed`` holds the feedthroughs of u and u̇ (2, W, W)."""
-    wheels, n = deflection.shape
-    out[:, :] = 0.0
+def _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, states, mark, marked, combined, z,
+                       out):  # fmt: skip
+    """The wheel loads' departure from static (W, samples [lo, hi)) when the surface under each tyre is
+    lowered by ``deflection`` with ``rate`` (see :meth:`core.vehicle.RoadLoads.dynamic`), the poles
+    entering with ``states`` and leaving theirs at ``mark`` in ``marked``. ``vehicle`` holds the poles'
+    e^{λΔt}, head and body weights (3, poles); each pole s is driven by Σ_i right[s, i] u_i and loads
+    wheel o by Re(left[o, s] z_s); ``feed`` holds the feedthroughs of u and u̇ (2, W, W)."""
+    wheels = deflection.shape[0]
+    first = max(lo - 1, 0)
+    out[:, lo:hi] = 0.0
     for s in range(vehicle.shape[1]):
-        combined[:] = 0.0
+        combined[first:hi] = 0.0
         for i in range(wheels):
             weight = right[s, i]
-            for k in range(n):
+            for k in range(first, hi):
                 combined[k] += weight * deflection[i, k]
-        _recursion(combined, vehicle[0, s], vehicle[1, s], vehicle[2, s], z)
+        marked[s] = _recursion(combined, lo, hi, vehicle[0, s], vehicle[1, s], vehicle[2, s], states[s], z, mark)
         for o in range(wheels):
             weight = left[o, s]
-            for k in range(n):
+            for k in range(lo, hi):
                 out[o, k] += (weight * z[k]).real
     for o in range(wheels):
         for i in range(wheels):
             d, c = feed[0, o, i], feed[1, o, i]
             if d != 0.0 or c != 0.0:
-                for k in range(n):
+                for k in range(lo, hi):
                     out[o, k] += d * deflection[i, k] + c * rate[i, k]
 
 
 @njit(cache=True)
-def _modal_force(loads, shapes, inverse_mass, m, force):
-    """g_m = Σ_l φ_m(x_l) P_l / M_m."""
-    wheels, n = loads.shape
-    for k in range(n):
+def _modal_force(loads, shapes, inverse_mass, m, lo, hi, force):
+    """g_m = Σ_l φ_m(x_l) P_l / M_m over samples [lo, hi)."""
+    wheels = loads.shape[0]
+    for k in range(lo, hi):
         total = 0.0
         for w in range(wheels):
             total += shapes[m, w, k] * loads[w, k]
@@ -95,19 +104,21 @@ def _modal_force(loads, shapes, inverse_mass, m, force):
 
 
 @njit(cache=True)
-def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, force, z, under, under_rate, point):
-    """Deflection under the wheels, its rate and at the response point (see
-    :meth:`core.crossing.Grid.bridge_response`) for wheel ``loads`` (W, n). ``bridge`` holds the
-    modes' λ, e^{λΔt}, head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes)."""
-    modes, wheels, n = shapes.shape
-    under[:, :] = 0.0
-    under_rate[:, :] = 0.0
-    point[:] = 0.0
+def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, lo, hi, states, mark, marked, force,
+                     z, under, under_rate, point):  # fmt: skip
+    """Deflection under the wheels, its rate and at the response point over samples [lo, hi) (see
+    :meth:`core.crossing.Grid.bridge_response`) for wheel ``loads`` (W, n), the modes entering with
+    ``states`` and leaving theirs at ``mark`` in ``marked``. ``bridge`` holds the modes' λ, e^{λΔt},
+    head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes)."""
+    modes, wheels, _ = shapes.shape
+    under[:, lo:hi] = 0.0
+    under_rate[:, lo:hi] = 0.0
+    point[lo:hi] = 0.0
     for m in range(modes):
-        _modal_force(loads, shapes, scales[0, m], m, force)
-        _recursion(force, bridge[1, m], bridge[2, m], bridge[3, m], z)
+        _modal_force(loads, shapes, scales[0, m], m, max(lo - 1, 0), hi, force)
+        marked[m] = _recursion(force, lo, hi, bridge[1, m], bridge[2, m], bridge[3, m], states[m], z, mark)
         scale, lam, at = scales[1, m], bridge[0, m], point_shape[m]
-        for k in range(n):
+        for k in range(lo, hi):
             zk = z[k] * scale
             q, q_rate = zk.imag, (lam * zk).imag
             for w in range(wheels):
@@ -119,13 +130,15 @@ def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, fo
 @_interruptible
 @njit(cache=True)
 def vehicle_departures(deflection, rate, vehicle, left, right, feed):
-    """:func:`_vehicle_departure` of each case of a batch: arrays with a leading case axis."""
+    """:func:`_vehicle_departure` of each case of a batch, over the whole crossing: arrays with a leading case axis."""
     cases, wheels, n = deflection.shape
     out = np.empty((cases, wheels, n))
     combined, z = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
+    states = np.zeros(vehicle.shape[2], dtype=np.complex128)
+    marked = np.empty(vehicle.shape[2], dtype=np.complex128)
     for c in range(cases):
-        _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], combined, z,
-                           out[c])  # fmt: skip
+        _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], 0, n, states, n, marked,
+                           combined, z, out[c])  # fmt: skip
     return out
 
 
@@ -138,8 +151,8 @@ def modal_states(loads, shapes, bridge, scales):
     z = np.empty(n, dtype=np.complex128)
     for c in range(cases):
         for m in range(modes):
-            _modal_force(loads[c], shapes[c], scales[c, 0, m], m, forces[c, m])
-            _recursion(forces[c, m], bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], z)
+            _modal_force(loads[c], shapes[c], scales[c, 0, m], m, 0, n, forces[c, m])
+            _recursion(forces[c, m], 0, n, bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], 0j, z, n)
             for k in range(n):
                 zk = z[k] * scales[c, 1, m]
                 q[c, m, k] = zk.imag
@@ -150,24 +163,27 @@ def modal_states(loads, shapes, bridge, scales):
 @_interruptible
 @njit(cache=True)
 def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
-    """:func:`_bridge_response` of each case of a batch: (B, W, n), (B, W, n) and (B, n)."""
+    """:func:`_bridge_response` of each case of a batch, over the whole crossing: (B, W, n), (B, W, n) and (B, n)."""
     cases, modes, wheels, n = shapes.shape
     under, under_rate, point = np.empty((cases, wheels, n)), np.empty((cases, wheels, n)), np.empty((cases, n))
     force, z = np.empty(n), np.empty(n, dtype=np.complex128)
+    states, marked = np.zeros(modes, dtype=np.complex128), np.empty(modes, dtype=np.complex128)
     for c in range(cases):
-        _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], force, z,
-                         under[c], under_rate[c], point[c])  # fmt: skip
+        _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], 0, n, states, n,
+                         marked, force, z, under[c], under_rate[c], point[c])  # fmt: skip
     return under, under_rate, point
 
 
 @njit(cache=True)
-def _measure(iterate, residual, size):
-    """½ max|G(Y) − Y| / max|Y| for the deflection and for its rate, whichever is larger."""
+def _measure(iterate, residual, size, scales):
+    """½ max|G(Y) − Y| / max|Y| for the deflection and for its rate, whichever is larger; a positive
+    ``scales`` entry stands for that half's max|Y|."""
     worst = 0.0
     for half in range(2):
-        top, change = 0.0, 0.0
+        top, change = scales[half], 0.0
         for k in range(half * size, (half + 1) * size):
-            top = max(top, abs(iterate[k]))
+            if scales[half] <= 0:
+                top = max(top, abs(iterate[k]))
             change = max(change, abs(residual[k]))
         value = 0.5 * change / top if top > 0 else (0.0 if change == 0 else np.inf)
         worst = max(worst, value)
@@ -204,122 +220,212 @@ def _add(target, factor, source):
 
 
 @njit(cache=True)
-def _pass(vector, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, force,
-          z, complex_work, deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
-    """One pass of the paper's scheme on ``vector`` = [Y, Ẏ/ω₁]: ``image`` = (I + B V) v, with the loads'
-    departure V v and the response-point deflection of B V v."""
-    wheels, n = deflection.shape
-    size = wheels * n
+def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed,
+          vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, force, z, complex_work,
+          deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
+    """One pass of the paper's scheme over samples [lo, hi) on ``vector`` = [Y, Ẏ/ω₁] there: ``image`` =
+    (I + B V) v, with the loads' departure V v and the response-point deflection of B V v. The vehicle's
+    poles and the bridge's modes enter with their states, ``before`` holds the deflection and the
+    departure at lo − 1 (2, W; both read by the sharpening), and the states at ``mark`` are kept."""
+    wheels = deflection.shape[0]
+    m = hi - lo
+    size = wheels * m
     for w in range(wheels):
-        for k in range(n):
-            deflection[w, k] = vector[w * n + k]
-            rate[w, k] = vector[size + w * n + k] / weight
-    _vehicle_departure(deflection, rate, vehicle, left, right, feed, complex_work, z, departure)
-    _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, force, z, response,
-                     response_rate, point)  # fmt: skip
+        if lo > 0:
+            deflection[w, lo - 1] = before[0, w]
+        for k in range(m):
+            deflection[w, lo + k] = vector[w * m + k]
+            rate[w, lo + k] = vector[size + w * m + k] / weight
+    _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, vehicle_states, mark, vehicle_marked,
+                       complex_work, z, departure)  # fmt: skip
+    if lo > 0:
+        departure[:, lo - 1] = before[1]
+    _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, lo, hi, bridge_states, mark,
+                     bridge_marked, force, z, response, response_rate, point)  # fmt: skip
     for w in range(wheels):
-        for k in range(n):
-            image[w * n + k] = vector[w * n + k] + response[w, k]
-            image[size + w * n + k] = vector[size + w * n + k] + weight * response_rate[w, k]
+        for k in range(m):
+            image[w * m + k] = vector[w * m + k] + response[w, lo + k]
+            image[size + w * m + k] = vector[size + w * m + k] + weight * response_rate[w, lo + k]
+
+
+@njit(cache=True)
+def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_passes, restart, stall, history,
+           weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, vehicle_states,
+           bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked, bridge_marked, force, z,
+           complex_work, fields, image, departure, point, basis, hessenberg, work, step, combination, current,
+           current_residual, made_departure, made_point, made_vehicle, made_bridge):  # fmt: skip
+    """GMRES on the fixed point over samples [lo, hi), the vehicle's poles and the bridge's modes entering
+    with their states and ``before`` (see :func:`_pass`), from ``solution``, which it leaves holding the
+    last iterate, and ``residual`` its residual; ``history`` gets the measure after each pass
+    (:func:`_measure` with ``scales_of_measure``). Stops below ``tol`` or at ``max_passes``, or when a
+    cycle of ``restart`` passes ends above ``stall`` times its start. Returns the passes made and whether
+    it stalled. The passes' outputs are combined as the iterate is: ``departure`` and ``point`` end
+    holding the loads' departure and the response point's deflection of the iterate, and
+    ``vehicle_marked`` and ``bridge_marked`` its states at ``mark``.
+
+    The first pass, with the states, gives the residual of the affine problem; the others, from rest,
+    apply its linear part (I + B V) to the Krylov vectors."""
+    wheels = fields.shape[1]
+    size = wheels * (hi - lo)
+    total = 2 * size
+    deflection, rate, response, response_rate = fields[0], fields[1], fields[2], fields[3]
+    _pass(solution[:total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right,
+          feed, vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, force, z, complex_work,
+          deflection, rate, response, response_rate, image, departure, point)  # fmt: skip
+    for k in range(total):
+        residual[k] = fixed[k] - image[k]
+    count = 1
+    history[0] = _measure(solution, residual, size, scales_of_measure)
+    finished = history[0] < tol or count >= max_passes
+    stalled = False
+    while not finished:
+        beta = np.sqrt(np.dot(residual[:total], residual[:total]))
+        for k in range(total):
+            basis[0, k] = residual[k] / beta if beta > 0 else residual[k]
+        hessenberg[:, :] = 0.0
+        steps = 0
+        at_start = history[count - 1]
+        for j in range(restart):
+            _pass(basis[j, :total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left,
+                  right, feed, vehicle_zero, bridge_zero, before_zero, mark, made_vehicle[j], made_bridge[j], force,
+                  z, complex_work, deflection, rate, response, response_rate, image, made_departure[j],
+                  made_point[j])  # fmt: skip
+            count += 1
+            for i in range(j + 1):  # modified Gram–Schmidt
+                coefficient = np.dot(basis[i, :total], image[:total])
+                hessenberg[i, j] = coefficient
+                _add(image[:total], -coefficient, basis[i, :total])
+            norm = np.sqrt(np.dot(image[:total], image[:total]))
+            hessenberg[j + 1, j] = norm
+            for k in range(total):
+                basis[j + 1, k] = image[k] / norm if norm > 0 else image[k]
+            steps = j + 1
+            # The iterate x₀ + V c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
+            _least_squares(hessenberg, beta, steps, work, step)
+            for row in range(steps + 1):
+                factor = beta if row == 0 else 0.0
+                for col in range(steps):
+                    factor -= hessenberg[row, col] * step[col]
+                combination[row] = factor
+            # one sweep over the basis for both: it is the memory traffic that costs
+            current[:total] = solution[:total]
+            current_residual[:total] = 0.0
+            for i in range(steps + 1):
+                weight_x, weight_r = (step[i] if i < steps else 0.0), combination[i]
+                for r in range(total):
+                    vector = basis[i, r]
+                    current[r] += weight_x * vector
+                    current_residual[r] += weight_r * vector
+            history[count - 1] = _measure(current, current_residual, size, scales_of_measure)
+            if history[count - 1] < tol or count >= max_passes:
+                finished = True
+                break
+        for i in range(steps):  # the passes' outputs, combined as the iterate is
+            for w in range(wheels):
+                _add(departure[w, lo:hi], step[i], made_departure[i, w, lo:hi])
+            _add(point[lo:hi], step[i], made_point[i, lo:hi])
+            _add(vehicle_marked, step[i], made_vehicle[i])
+            _add(bridge_marked, step[i], made_bridge[i])
+        solution[:total] = current[:total]
+        residual[:total] = current_residual[:total]
+        if not finished and history[count - 1] > stall * at_start:
+            finished, stalled = True, True  # a whole cycle gained too little: restarting will not do
+    return count, stalled
+
+
+WINDOW_OVERLAP = 4  # samples a window solves beyond those it keeps: the sharpening looks one ahead
 
 
 @_interruptible
 @njit(cache=True)
 def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rates, point_shape, bridge, scales,
-                vehicle, left, right, feed, tol, max_iterations, restart, stall):  # fmt: skip
+                vehicle, left, right, feed, tol, max_iterations, restart, stall, windows, window_tol):  # fmt: skip
     """GMRES on the fixed point of each case of a batch (arrays with a leading case axis), as
-    :func:`core.coupling.solve_gmres` describes.
+    :func:`core.coupling.solve_gmres` describes, from the answer marched window by window when the
+    crossing is longer than two of the case's ``windows`` (samples; 0 for none).
 
     Returns the loads (B, W, n), the deflection at the response point (B, n) and under the wheels
-    (B, W, n), the passes made (B,), the residual after each pass (B, max_iterations), and whether
-    the iteration stalled (B,): a cycle of ``restart`` passes ended above ``stall`` times its start."""
+    (B, W, n), the passes over the whole crossing (B,), the residual after each (B, max_iterations),
+    whether the iteration stalled (B,): a cycle of ``restart`` passes ended above ``stall`` times its
+    start, and the windows marched and the passes over them (B, 2)."""
     cases, wheels, n = under0.shape
+    poles, modes = vehicle.shape[2], shapes.shape[1]
     size = wheels * n
     total = 2 * size
     loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
     passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
-    stalled = np.zeros(cases, dtype=np.bool_)
+    stalled, marched = np.zeros(cases, dtype=np.bool_), np.zeros((cases, 2), dtype=np.int64)
     force, z, complex_work = np.empty(n), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
-    deflection, rate, response, response_rate = (np.empty((wheels, n)), np.empty((wheels, n)), np.empty((wheels, n)),
-                                                 np.empty((wheels, n)))  # fmt: skip
+    fields = np.empty((4, wheels, n))  # deflection, rate, response and response rate of a pass
     fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     current, current_residual = np.empty(total), np.empty(total)
-    start_departure, start_point = np.empty((wheels, n)), np.empty(n)
+    departure, at_point = np.empty((wheels, n)), np.empty(n)
     basis = np.empty((restart + 1, total))
     hessenberg, work = np.zeros((restart + 1, restart)), np.zeros((restart + 1, restart + 1))
     step, combination = np.zeros(restart), np.zeros(restart + 1)
     made_departure, made_point = np.empty((restart, wheels, n)), np.empty((restart, n))
+    made_vehicle = np.empty((restart, poles), dtype=np.complex128)
+    made_bridge = np.empty((restart, modes), dtype=np.complex128)
+    vehicle_zero, bridge_zero = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
+    vehicle_states, bridge_states = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
+    vehicle_marked, bridge_marked = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
+    before_zero, before = np.zeros((2, wheels)), np.zeros((2, wheels))
+    window_fixed, window_solution, window_residual = np.empty(total), np.empty(total), np.empty(total)
+    window_history = np.empty(max_iterations)
+    relative, absolute = np.array([-1.0, -1.0]), np.empty(2)
     for c in range(cases):
-        weight = weights[c]
+        weight, window = weights[c], windows[c]
+        model = (shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c], left[c], right[c],
+                 feed[c])  # fmt: skip
         for w in range(wheels):
             for k in range(n):
                 fixed[w * n + k] = under0[c, w, k]
                 fixed[size + w * n + k] = weight * rate0[c, w, k]
         solution[:] = fixed
-        _pass(solution, weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
-              left[c], right[c], feed[c], force, z, complex_work, deflection, rate, response,
-              response_rate, image, start_departure, start_point)  # fmt: skip
-        for k in range(total):
-            residual[k] = fixed[k] - image[k]
-        count = 1
-        history[c, 0] = _measure(solution, residual, size)
-        finished = history[c, 0] < tol or count >= max_iterations
-        while not finished:
-            beta = np.sqrt(np.dot(residual, residual))
-            for k in range(total):
-                basis[0, k] = residual[k] / beta if beta > 0 else residual[k]
-            hessenberg[:, :] = 0.0
-            steps = 0
-            at_start = history[c, count - 1]
-            for j in range(restart):
-                _pass(basis[j], weight, shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], vehicle[c],
-                      left[c], right[c], feed[c], force, z, complex_work, deflection, rate, response,
-                      response_rate, image, made_departure[j], made_point[j])  # fmt: skip
-                count += 1
-                for i in range(j + 1):  # modified Gram–Schmidt
-                    coefficient = np.dot(basis[i], image)
-                    hessenberg[i, j] = coefficient
-                    _add(image, -coefficient, basis[i])
-                norm = np.sqrt(np.dot(image, image))
-                hessenberg[j + 1, j] = norm
-                for k in range(total):
-                    basis[j + 1, k] = image[k] / norm if norm > 0 else image[k]
-                steps = j + 1
-                # The iterate x₀ + V c and its residual V_{j+1}(β e₁ − H̄ c), by the Arnoldi relation.
-                _least_squares(hessenberg, beta, steps, work, step)
-                for row in range(steps + 1):
-                    factor = beta if row == 0 else 0.0
-                    for col in range(steps):
-                        factor -= hessenberg[row, col] * step[col]
-                    combination[row] = factor
-                # one sweep over the basis for both: it is the memory traffic that costs
-                current[:] = solution
-                current_residual[:] = 0.0
-                for i in range(steps + 1):
-                    weight_x, weight_r = (step[i] if i < steps else 0.0), combination[i]
-                    vector = basis[i]
-                    for r in range(total):
-                        current[r] += weight_x * vector[r]
-                        current_residual[r] += weight_r * vector[r]
-                history[c, count - 1] = _measure(current, current_residual, size)
-                if history[c, count - 1] < tol or count >= max_iterations:
-                    finished = True
-                    break
-            for i in range(steps):  # the passes' loads and point deflections, combined as the iterate is
-                _add(start_departure.ravel(), step[i], made_departure[i].ravel())
-                _add(start_point, step[i], made_point[i])
-            solution[:] = current
-            residual[:] = current_residual
-            if not finished and history[c, count - 1] > stall * at_start:
-                finished, stalled[c] = True, True  # a whole cycle gained too little: restarting will not do
+        if window > 0 and n > 2 * window:
+            # March: each window's coupled answer by GMRES, the states carried from the one before.
+            absolute[0], absolute[1] = np.max(np.abs(fixed[:size])), np.max(np.abs(fixed[size:]))
+            vehicle_states[:], bridge_states[:], before[:, :] = 0.0, 0.0, 0.0
+            lo = 0
+            while lo < n:
+                keep = n if lo + window + window // 2 >= n else lo + window
+                hi = min(keep + WINDOW_OVERLAP, n)
+                m = hi - lo
+                part = wheels * m
+                for w in range(wheels):
+                    for k in range(m):
+                        window_fixed[w * m + k] = fixed[w * n + lo + k]
+                        window_fixed[part + w * m + k] = fixed[size + w * n + lo + k]
+                window_solution[: 2 * part] = window_fixed[: 2 * part]
+                count, _ = _gmres(window_fixed, window_solution, window_residual, lo, hi, keep, absolute, window_tol,
+                                  max_iterations, restart, stall, window_history, weight, *model, vehicle_states,
+                                  bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked,
+                                  bridge_marked, force, z, complex_work, fields, image, departure, at_point, basis,
+                                  hessenberg, work, step, combination, current, current_residual, made_departure,
+                                  made_point, made_vehicle, made_bridge)  # fmt: skip
+                vehicle_states[:], bridge_states[:] = vehicle_marked, bridge_marked
+                for w in range(wheels):
+                    before[0, w], before[1, w] = window_solution[w * m + keep - 1 - lo], departure[w, keep - 1]
+                    for k in range(keep - lo):
+                        solution[w * n + lo + k] = window_solution[w * m + k]
+                        solution[size + w * n + lo + k] = window_solution[part + w * m + k]
+                marched[c, 0] += 1
+                marched[c, 1] += count
+                lo = keep
+        count, stalled[c] = _gmres(fixed, solution, residual, 0, n, n, relative, tol, max_iterations, restart, stall,
+                                   history[c], weight, *model, vehicle_zero, bridge_zero, before_zero, vehicle_zero,
+                                   bridge_zero, before_zero, vehicle_marked, bridge_marked, force, z, complex_work,
+                                   fields, image, departure, at_point, basis, hessenberg, work, step, combination,
+                                   current, current_residual, made_departure, made_point, made_vehicle,
+                                   made_bridge)  # fmt: skip
         passes[c] = count
         for w in range(wheels):
             for k in range(n):
-                loads[c, w, k] = initial_loads[c, w, k] - start_departure[w, k]
+                loads[c, w, k] = initial_loads[c, w, k] - departure[w, k]
                 under[c, w, k] = solution[w * n + k] + residual[w * n + k]  # G(x) = x + (G(x) − x)
         for k in range(n):
-            point[c, k] = point0[c, k] - start_point[k]
-    return loads, point, under, passes, history, stalled
+            point[c, k] = point0[c, k] - at_point[k]
+    return loads, point, under, passes, history, stalled, marched
 
 
 @njit(cache=True)

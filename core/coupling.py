@@ -23,7 +23,7 @@ import numpy as np
 from . import compiled
 from .crossing import Grid
 
-UPDATES = ("auto", "gmres", "average", "anderson")
+UPDATES = ("auto", "march", "gmres", "average", "anderson")
 _DIVERGED = 1e8  # relative residual taken as divergence
 
 
@@ -40,7 +40,9 @@ class CoupledSolution:
     iterations : int, coupling iterations taken (0 for a direct solve)
     residuals : tuple of float, the relative residual after each iteration (see :func:`iterate`)
     message : str
-    route : str, what produced the result: "gmres", "average", "anderson" or "monolithic"
+    route : str, what produced the result: "march", "gmres", "average", "anderson" or "monolithic"
+    windows : int, windows marched through before the passes over the whole crossing (0 for none)
+    window_passes : int, the passes over those windows
     """
 
     loads: np.ndarray
@@ -51,20 +53,23 @@ class CoupledSolution:
     residuals: tuple[float, ...]
     message: str
     route: str = "average"
+    windows: int = 0
+    window_passes: int = 0
 
 
 def couple(grid: Grid, tol: float, max_iterations: int, update: str = "auto", initial=None) -> list[CoupledSolution]:
     """The coupled solution of every case of ``grid`` by iteration, falling back when it fails.
 
-    ``update`` "gmres", "average" or "anderson" runs that scheme alone (see :func:`solve_gmres` and
-    :func:`iterate`). "auto" runs GMRES; cases it does not converge within ``max_iterations`` are
-    solved by the monolithic route. Each solution says which route produced it. ``initial``, the
-    (deflection, rate, response-point deflection) under the initial loads, saves recomputing it.
+    ``update`` "march", "gmres", "average" or "anderson" runs that scheme alone (see
+    :func:`solve_gmres` and :func:`iterate`). "auto" marches; cases it does not converge within
+    ``max_iterations`` are solved by the monolithic route. Each solution says which route produced
+    it. ``initial``, the (deflection, rate, response-point deflection) under the initial loads, saves
+    recomputing it.
     """
     if update in ("average", "anderson"):
         return iterate(grid, tol, max_iterations, update, initial)
-    solutions = solve_gmres(grid, tol, max_iterations, initial)
-    if update == "gmres":
+    solutions = solve_gmres(grid, tol, max_iterations, initial, march=update != "gmres")
+    if update != "auto":
         return solutions
     for i, first in enumerate(solutions):
         if not first.converged:
@@ -77,7 +82,8 @@ def _after(solution: CoupledSolution, first: CoupledSolution, story: str) -> Cou
     """``solution``, recording that it replaced the averaged iteration's ``first``."""
     return CoupledSolution(solution.loads, solution.deflection, solution.under_wheels, solution.converged,
                            first.iterations + solution.iterations, first.residuals + solution.residuals,
-                           f"{story} {solution.message}", solution.route)  # fmt: skip
+                           f"{story} {solution.message}", solution.route, first.windows,
+                           first.window_passes)  # fmt: skip
 
 
 def iterate(
@@ -148,9 +154,11 @@ def iterate(
 
 _STALL = 0.5  # GMRES gives up when a cycle of KRYLOV_VECTORS passes does not halve its residual
 KRYLOV_VECTORS = 40  # kept before GMRES restarts: memory is (KRYLOV_VECTORS + 1) × 2 × wheels per sample
+MARCH_WINDOW = 0.75  # periods of the bridge's slowest mode kept by each window of the march
+WINDOW_TOLERANCE = 0.25  # of tol, on the residual in each window, measured against the whole crossing's deflection
 
 
-def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> list[CoupledSolution]:
+def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march: bool = True) -> list[CoupledSolution]:
     """The coupled solution of every case of ``grid`` by GMRES on the paper's fixed point, together.
 
     The unknowns are the deflection Y under the wheels and its rate. A pass of the paper's scheme,
@@ -164,20 +172,32 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
     and then restarts; a cycle that does not halve the residual ends the solve as stalled, since
     restarting would only crawl (slow multi-axle crossings), and the default update goes on by the
     monolithic route.
+
+    GMRES over the whole crossing needs more passes the longer the crossing, as a correction travels
+    along it. With ``march``, a crossing longer than two windows of MARCH_WINDOW periods of the
+    bridge's slowest mode is first marched: each window's coupled answer by GMRES (to WINDOW_TOLERANCE
+    × ``tol`` of the whole crossing's uncoupled deflection), the vehicle's and the bridge's states
+    carried into the next, so the passes per window do not grow with the crossing. The sharpened
+    hold reads one sample ahead, so a window solves a few samples beyond those it keeps. The marched
+    answer is then GMRES's start on the whole crossing, whose first pass measures its residual; the
+    route is "march".
     """
     under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
-    weights = np.array([1 / crossing.bridge.frequencies.min() for crossing in grid.crossings])
+    slowest = np.array([crossing.bridge.frequencies.min() for crossing in grid.crossings])
+    windows = np.rint(MARCH_WINDOW * 2 * np.pi / (slowest * grid.dt) if march else 0 * slowest).astype(np.int64)
     road = grid.road_loads
-    loads, deflection, under_wheels, passes, history, stalled = compiled.solve_gmres(
-        grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), weights,
+    loads, deflection, under_wheels, passes, history, stalled, marched = compiled.solve_gmres(
+        grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), 1 / slowest,
         grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion, road.recursion,
         road.filtered_left, road.filtered_right, road.feeds, tol, max_iterations,
-        max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL,
+        max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL, windows, WINDOW_TOLERANCE * tol,
     )  # fmt: skip
     solutions = []
     for case, count in enumerate(passes):
         residuals = tuple(float(value) for value in history[case, :count])
         converged = residuals[-1] < tol
+        windows, window_passes = (int(value) for value in marched[case])
+        story = f"marched through {windows} windows ({window_passes} passes), then " if windows else ""
         if converged:
             message = _converged(count, residuals[-1], tol)
         elif stalled[case]:
@@ -186,7 +206,8 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None) -> li
         else:
             message = _not_converged(count, residuals[-1], tol)
         solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, int(count),
-                                         residuals, message, "gmres"))  # fmt: skip
+                                         residuals, story + message, "march" if windows else "gmres", windows,
+                                         window_passes))  # fmt: skip
     return solutions
 
 

@@ -57,10 +57,13 @@ class Result:
     message : str, how the solve ended
     tol : float or None, the iteration tolerance
     guideline : Guideline or None, what the paper's guideline says of the case
-    route : str, what produced the coupled response: "gmres" (the paper's fixed point by GMRES, the
-        default), "average" (the paper's iteration), "anderson" (its accelerated form) or "monolithic"
+    route : str, what produced the coupled response: "march" (the paper's fixed point by GMRES, window
+        by window and then over the whole crossing: the default), "gmres" (by GMRES over the whole
+        crossing: the default's route for a crossing too short to march), "average" (the paper's iteration), "anderson" (its accelerated form) or "monolithic"
         (the direct solve); with the default update a GMRES solve that does not converge falls back to
         the monolithic route, and ``message`` tells the story
+    windows, window_passes : int, windows marched through and the passes over them (0 when not marched);
+        ``iterations`` and ``residuals`` then count the passes over the whole crossing after the march
     effects : tuple of EffectHistory, the design effects asked for (:mod:`core.effects`), in SI units
     """
 
@@ -84,6 +87,8 @@ class Result:
     guideline: Guideline | None
     route: str = "average"
     effects: tuple = ()
+    windows: int = 0
+    window_passes: int = 0
 
     @property
     def tau(self) -> np.ndarray:
@@ -210,6 +215,8 @@ class Result:
             "residuals": list(self.residuals),
             "message": self.message,
             "route": self.route,
+            "windows": self.windows,
+            "window_passes": self.window_passes,
             "tol": self.tol,
             "std_error": self.std_error,
             "max_error": self.max_error,

@@ -39,9 +39,10 @@ def simulate(
     tol : float, > 0; the iteration stops when max|Y_{j+1} − Y_j| / max|Y_{j+1}| < tol.
         The default 1e-4 is tight; 0.02 is the paper's setting.
     max_iterations : int, 1 to 10 000; the iteration's cap
-    update : "auto" (default): GMRES on the paper's fixed point (the fewest passes), falling back to
-        the monolithic route when it does not converge (``Result.route`` says which gave the
-        result); "gmres" alone; "average" (the paper's scheme, plain averaging, alone) or
+    update : "auto" (default): GMRES on the paper's fixed point, marched window by window and then
+        over the whole crossing (the fewest passes), falling back to the monolithic route when it
+        does not converge (``Result.route`` says which gave the result); "march" alone; "gmres"
+        (over the whole crossing, no march) alone; "average" (the paper's scheme, plain averaging, alone) or
         "anderson" (Anderson acceleration of the average, alone)
     time_step : float, optional; the sample interval (s), by default chosen from the
         fastest mode (see :meth:`Crossing.default_time_step`)
@@ -147,5 +148,7 @@ def simulate_crossings(
             guideline=None,
             route=coupled.route,
             effects=tuple(histories),
+            windows=coupled.windows,
+            window_passes=coupled.window_passes,
         ))  # fmt: skip
     return results

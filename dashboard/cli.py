@@ -187,8 +187,9 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         "--update",
         choices=UPDATES,
         default="auto",
-        help="iteration update: auto (GMRES on the paper's fixed point, falling back to the monolithic route "
-        "when it does not converge; the result says which), gmres (alone), average (the paper's scheme alone) "
+        help="iteration update: auto (GMRES on the paper's fixed point, marched window by window and then over "
+        "the whole crossing, falling back to the monolithic route when it does not converge; the result says "
+        "which), march (alone), gmres (over the whole crossing, alone), average (the paper's scheme alone) "
         "or anderson [default: %(default)s]",
     )
     parser.add_argument(

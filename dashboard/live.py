@@ -55,6 +55,8 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
         "loads_initial": result.load_initial / static,
         "loads_coupled": result.load_coupled / static,
         "residuals": np.asarray(result.residuals, dtype=float),
+        "windows": result.windows,
+        "window_passes": result.window_passes,
         "tol": result.tol,
         "method": result.method,
     }
@@ -213,6 +215,9 @@ class CasePlots:
             residuals = data["residuals"]
             iterative = data["method"] == "iterative" and len(residuals)
             title = f"Convergence: {len(residuals)} iterations" if iterative else "Convergence: direct solve"
+            if iterative and data.get("windows"):
+                title = (f"Convergence: marched through {data['windows']} windows ({data['window_passes']} passes), "
+                         f"then {len(residuals)} over the whole crossing")  # fmt: skip
             if plot.title.text != title:
                 plot.title.text = title
             if iterative and self._tolerance.location != data["tol"]:

@@ -51,8 +51,9 @@ each mode's impulse response with its modal force, integrated exactly over each 
 vehicle is a linear lumped-parameter model driven by the road surface under its tyres less the bridge
 deflection there. The <b>iterative</b> route is the paper's scheme: drive the vehicle over the deflected
 road, recompute the deflection, and repeat until the relative change falls below the tolerance; the
-passes are combined by GMRES (the paper averaged them, which is available too), and the report's
-convergence section says which update gave the result. The
+passes are combined by GMRES (the paper averaged them, which is available too), marching through the
+crossing a window at a time and then checking the whole of it, and the report's convergence section says
+which update gave the result. The
 <b>monolithic</b> route integrates all the coupled equations at once with the fourth-order
 Gauss–Legendre method. The error of ignoring interaction is
 ε(t) = (y − y<sub>in</sub>) / y<sub>st</sub> at midspan over the crossing, where y<sub>in</sub> is the

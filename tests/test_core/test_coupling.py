@@ -43,7 +43,7 @@ def test_anderson_update_reaches_the_same_answer_in_fewer_iterations():
     "case", [Case(), Case(alpha=0.02), Case(vehicle="two-axle", bump=5)], ids=["fig4", "slow", "two-axle"]
 )
 def test_gmres_finds_the_papers_fixed_point_in_fewer_passes(case):
-    gmres = simulate(case, tol=1e-9, max_iterations=1000)
+    gmres = simulate(case, tol=1e-9, max_iterations=1000, update="gmres")
     average = simulate(case, tol=1e-9, max_iterations=1000, update="average")
     assert gmres.route == "gmres" and gmres.converged and average.converged
     assert gmres.iterations < 0.75 * average.iterations
@@ -54,19 +54,63 @@ def test_gmres_finds_the_papers_fixed_point_in_fewer_passes(case):
     np.testing.assert_allclose(gmres.load_coupled, average.load_coupled, atol=1e-7 * weight)
 
 
-def test_a_batch_solved_by_gmres_equals_its_cases_solved_alone():
+@pytest.mark.parametrize("update", ["auto", "gmres"])
+def test_a_batch_solved_by_gmres_equals_its_cases_solved_alone(update):
     from core.simulate import simulate_crossings
 
     cases = [Case(alpha=0.1, gamma=gamma, kappa=kappa) for gamma, kappa in ((0.5, 0.16), (1.0, 0.3), (2.0, 1.0))]
-    together = simulate_crossings([case.crossing() for case in cases])
+    together = simulate_crossings([case.crossing() for case in cases], update=update)
     for case, batched in zip(cases, together, strict=True):
-        alone = simulate(case)
-        assert batched.iterations == alone.iterations
+        alone = simulate(case, update=update)
+        assert (batched.iterations, batched.window_passes) == (alone.iterations, alone.window_passes)
         np.testing.assert_allclose(batched.y_coupled, alone.y_coupled, atol=1e-12)
 
 
+MARCHED = {
+    "fig4": Case(),
+    "slow": Case(alpha=0.01),
+    "two-axle-step": Case(vehicle="two-axle", alpha=0.05, bump=5),
+    "heavy": Case(kappa=1.0, alpha=0.03),
+    "three-spans-rough": Case(vehicle="two-axle", span=60.0, spans=(18, 24, 18), roughness="C"),
+    "twenty-modes": Case(modes=20),
+}
+
+
+@pytest.mark.parametrize("case", MARCHED.values(), ids=MARCHED.keys())
+def test_the_march_reaches_the_fixed_point_over_the_whole_crossing(case):
+    """Window by window, with the states carried across, the march lands on the whole crossing's fixed
+    point: its residual there, measured by a pass over the whole crossing, is below tol."""
+    for tol in (1e-4, 1e-9):
+        marched = simulate(case, tol=tol, update="march")
+        assert marched.route == "march" and marched.converged and marched.windows >= 3
+        assert marched.residuals[-1] < tol
+        assert f"marched through {marched.windows} windows ({marched.window_passes} passes)" in marched.message
+    whole = simulate(case, tol=1e-9, max_iterations=1000, update="gmres")
+    assert whole.route == "gmres" and whole.windows == 0 and whole.converged
+    np.testing.assert_allclose(marched.y_coupled, whole.y_coupled, atol=1e-8)
+    np.testing.assert_allclose(marched.y_under_wheels, whole.y_under_wheels, atol=1e-8)
+    weight = float(np.sum(marched.crossing.vehicle.static_loads))
+    np.testing.assert_allclose(marched.load_coupled, whole.load_coupled, atol=1e-8 * weight)
+
+
+def test_the_marchs_passes_do_not_grow_with_the_crossing():
+    """The passes per window stay the same when the crossing is ten times longer; over the whole
+    crossing GMRES needs five times the passes."""
+    short, long = simulate(Case(alpha=0.1)), simulate(Case(alpha=0.01))
+    assert long.windows > 8 * short.windows
+    assert long.window_passes / long.windows <= 1.2 * short.window_passes / short.windows
+    assert long.iterations == short.iterations == 1
+    whole_short, whole_long = simulate(Case(alpha=0.1), update="gmres"), simulate(Case(alpha=0.01), update="gmres")
+    assert whole_long.iterations >= 4 * whole_short.iterations
+
+
+def test_a_crossing_shorter_than_two_windows_is_not_marched():
+    fast = simulate(Case(alpha=0.5))
+    assert fast.route == "gmres" and fast.windows == 0 and fast.converged
+
+
 def test_the_papers_tolerance_converges_in_a_few_iterations_near_the_tight_answer():
-    paper = simulate(Case(), tol=0.02)
+    paper = simulate(Case(), tol=0.02, update="gmres")
     tight = simulate(Case(), tol=1e-8)
     assert paper.converged and paper.iterations <= 8
     assert paper.residuals[-1] < 0.02 <= paper.residuals[-2]
@@ -136,20 +180,20 @@ def test_the_deflection_under_the_wheel_is_reported_by_both_routes():
     assert iterative.y_under_wheels[0, 0] == pytest.approx(0.0, abs=1e-12)  # at the support
 
 
-def test_a_diverging_average_falls_back_and_says_which_route_gave_the_result():
+def test_a_slow_multi_axle_crossing_is_marched_where_the_average_diverges_and_gmres_stalls():
     case = Case(vehicle="two-axle", alpha=0.002, zeta_b=0.05)
     paper = simulate(case, max_iterations=20, update="average")
     assert not paper.converged and paper.route == "average"
-    fallback = simulate(case, tol=1e-8)
-    assert fallback.converged and fallback.route == "monolithic"
-    assert "GMRES stalled after" in fallback.message and "the monolithic route" in fallback.message
-    assert fallback.summary()["route"] == fallback.route
+    whole = simulate(case, tol=1e-8, update="gmres")
+    assert not whole.converged and "stalled after" in whole.message
+    marched = simulate(case, tol=1e-8)
+    assert marched.converged and marched.route == "march" and marched.summary()["route"] == "march"
     direct = simulate(case, method="monolithic")
-    assert np.max(np.abs(fallback.y_coupled - direct.y_coupled)) < 1e-4
+    assert np.max(np.abs(marched.y_coupled - direct.y_coupled)) < 1e-4
 
 
 def test_when_gmres_stops_short_the_monolithic_route_answers():
     result = simulate(Case(kappa=3.0), max_iterations=3)
     assert result.converged and result.route == "monolithic"
-    assert "GMRES did not converge in 3 iterations" in result.message
+    assert "did not converge in 3 iterations" in result.message and "; the monolithic route" in result.message
     assert np.max(np.abs(result.y_coupled - simulate(Case(kappa=3.0), method="monolithic").y_coupled)) < 1e-12
