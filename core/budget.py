@@ -5,10 +5,10 @@ exceeds the budget. The estimate is linear in the samples, as the solvers are: p
 about 256 + 64·wheels + 48·modes + 64·modes·wheels bytes (the grid: positions, road and loads under
 each wheel, the mode shapes and their rates under each wheel, the uncoupled modal responses), plus
 8·(128·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
-of them) and the march's window vectors or 480·wheels for the Anderson history, and for the monolithic route 24·states for its
-state history and 32 MB for a chunk of steps' stage shapes and their temporaries. The coefficients
-were checked against peak RSS measured on every route (tests/test_core/test_memory_bound.py); the
-estimate covers the worst case, every Krylov vector used.
+of them) and the march's window vectors, or 480·wheels for the Anderson history, and for the monolithic
+route 24·states for its state history and 32 MB for a chunk of steps' stage shapes and their
+temporaries. The coefficients were checked against peak RSS measured on every route
+(tests/test_core/test_memory_bound.py); the estimate covers the worst case, every Krylov vector used.
 """
 
 from __future__ import annotations

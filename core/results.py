@@ -59,9 +59,10 @@ class Result:
     guideline : Guideline or None, what the paper's guideline says of the case
     route : str, what produced the coupled response: "march" (the paper's fixed point by GMRES, window
         by window and then over the whole crossing: the default), "gmres" (by GMRES over the whole
-        crossing: the default's route for a crossing too short to march), "average" (the paper's iteration), "anderson" (its accelerated form) or "monolithic"
-        (the direct solve); with the default update a GMRES solve that does not converge falls back to
-        the monolithic route, and ``message`` tells the story
+        crossing: the default's route for a crossing too short to march), "average" (the paper's
+        iteration), "anderson" (its accelerated form) or "monolithic" (the direct solve); with the
+        default update a GMRES solve that does not converge falls back to the monolithic route,
+        and ``message`` tells the story
     windows, window_passes : int, windows marched through and the passes over them (0 when not marched);
         ``iterations`` and ``residuals`` then count the passes over the whole crossing after the march
     effects : tuple of EffectHistory, the design effects asked for (:mod:`core.effects`), in SI units
