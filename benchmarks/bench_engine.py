@@ -119,8 +119,14 @@ def main() -> None:
     row("20 modes against 3 modes, Fig. 4 case", f"{twenty / three:.2f}x ({1e3 * twenty:.2f} / {1e3 * three:.2f} ms)",
         "<= 4x")  # fmt: skip
     print(f"  {'':58s} (20 modes within {accuracy:.1e} y_st of an 8x finer step)")
-    slow = median_seconds(lambda: simulate(fig4.replace(alpha=0.01)), repeats=11)
+    slow_case = fig4.replace(alpha=0.01)
+    slow = median_seconds(lambda: simulate(slow_case), repeats=11)
     row("alpha = 0.01 against alpha = 0.1", f"{slow / three:.2f}x ({1e3 * slow:.1f} / {1e3 * three:.2f} ms)", "<= 10x")
+    whole = median_seconds(lambda: simulate(slow_case, update="gmres"), repeats=11)
+    marched, unmarched = simulate(slow_case), simulate(slow_case, update="gmres")
+    print(f"  {'':58s} (marched: {marched.windows} windows, {marched.window_passes} passes, then "
+          f"{marched.iterations} over the whole crossing; GMRES over the whole crossing alone: {1e3 * whole:.1f} ms, "
+          f"{whole / three:.1f}x, {unmarched.iterations} passes)")
 
     for method in ("iterative", "monolithic"):
         measured = peak_in_fresh_process({"case": dict(vehicle="five-axle", modes=20, alpha=0.01), "method": method})

@@ -41,6 +41,31 @@ def test_simply_supported_modes_follow_the_beam_formulas():
     np.testing.assert_allclose(bridge.slope(np.array([0.0]))[0], [np.pi / 40])
 
 
+@pytest.mark.parametrize("modes", [1, 3, 20, 50])
+def test_sine_shapes_by_rotation_equal_the_sines(modes):
+    """The shapes of one span come from e^{i k₁ x} raised to each mode's power (one sine and one cosine
+    per point); they equal sin(nπx/L) and its slope to 1e-13, and vanish off the span."""
+    bridge = ModalBridge.simply_supported(37.0, 9000.0, 15.0, 0.02, modes=modes)
+    assert bridge.shape.harmonic and bridge.slope.harmonic
+    x = np.linspace(-5.0, 42.0, 4001)[None, :]
+    k = (np.arange(1, modes + 1) * np.pi / 37.0)[:, None, None]
+    on = (x >= 0) & (x <= 37.0)
+    np.testing.assert_allclose(bridge.shape(x), np.where(on, np.sin(k * x), 0.0), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(bridge.slope(x) / k.max(), np.where(on, k * np.cos(k * x), 0.0) / k.max(),
+                               rtol=0, atol=1e-13)  # fmt: skip
+    assert not np.any(bridge.shape(x)[..., ~on[0]]) and not np.any(bridge.slope(x)[..., ~on[0]])
+
+
+def test_sine_shapes_of_any_wavenumbers_are_evaluated_directly():
+    from core.bridge import _SineShapes
+
+    shapes = _SineShapes(10.0, np.array([0.3, 0.7]))
+    assert not shapes.harmonic
+    x = np.array([-1.0, 2.0, 9.5, 11.0])
+    np.testing.assert_allclose(shapes(x), [[0, np.sin(0.6), np.sin(2.85), 0], [0, np.sin(1.4), np.sin(6.65), 0]],
+                               rtol=0, atol=1e-15)  # fmt: skip
+
+
 def test_static_deflection_is_the_modal_value_and_close_to_the_beam():
     case = Case()
     load = case.vehicle_mass * case.gravity
