@@ -104,27 +104,56 @@ def _modal_force(loads, shapes, inverse_mass, m, lo, hi, force):
 
 
 @njit(cache=True)
-def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, lo, hi, states, mark, marked, force,
-                     z, under, under_rate, point):  # fmt: skip
+def _modal_recursion(force, lo, hi, mode, inverse_damped, u, q, q_rate, mark):
+    """A mode's q and q̇ over [lo, hi) under its modal ``force``: :func:`_recursion` in real arithmetic,
+    with q = Im(z)/ω_d and q̇ = Im(λz)/ω_d taken as it goes (it is the chain of dependent multiplications
+    that sets the pace). ``mode`` holds λ, e^{λΔt} and the head and body weights; returns the state at
+    ``mark``."""
+    lam, a, h, b = mode[0], mode[1], mode[2], mode[3]
+    rate_real, rate_imag = lam.real * inverse_damped, lam.imag * inverse_damped
+    if lo == 0:
+        u_real, u_imag = -h.real * force[0], -h.imag * force[0]
+    else:
+        u_real, u_imag = u.real, u.imag
+    marked = complex(u_real, u_imag)
+    for k in range(lo, hi):
+        g = force[k]
+        if 0 < k < hi - 1:
+            g -= (force[k + 1] - 2.0 * g + force[k - 1]) * (1.0 / 12.0)
+        z_real, z_imag = h.real * g + u_real, h.imag * g + u_imag
+        v_real, v_imag = u_real + b.real * g, u_imag + b.imag * g
+        u_real, u_imag = a.real * v_real - a.imag * v_imag, a.real * v_imag + a.imag * v_real
+        q[k] = z_imag * inverse_damped
+        q_rate[k] = rate_real * z_imag + rate_imag * z_real
+        if k + 1 == mark:
+            marked = complex(u_real, u_imag)
+    return marked
+
+
+@njit(cache=True)
+def _bridge_response(loads, shapes, shape_rates, point_shape, bridge, scales, lo, hi, states, mark, marked, work,
+                     under, under_rate, point):  # fmt: skip
     """Deflection under the wheels, its rate and at the response point over samples [lo, hi) (see
     :meth:`core.crossing.Grid.bridge_response`) for wheel ``loads`` (W, n), the modes entering with
     ``states`` and leaving theirs at ``mark`` in ``marked``. ``bridge`` holds the modes' λ, e^{λΔt},
-    head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes)."""
+    head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes); ``work`` (3, n) takes
+    a mode's force, q and q̇."""
     modes, wheels, _ = shapes.shape
+    force, q, q_rate = work[0], work[1], work[2]
     under[:, lo:hi] = 0.0
     under_rate[:, lo:hi] = 0.0
     point[lo:hi] = 0.0
     for m in range(modes):
         _modal_force(loads, shapes, scales[0, m], m, max(lo - 1, 0), hi, force)
-        marked[m] = _recursion(force, lo, hi, bridge[1, m], bridge[2, m], bridge[3, m], states[m], z, mark)
-        scale, lam, at = scales[1, m], bridge[0, m], point_shape[m]
+        marked[m] = _modal_recursion(force, lo, hi, bridge[:, m], scales[1, m], states[m], q, q_rate, mark)
+        at = point_shape[m]
         for k in range(lo, hi):
-            zk = z[k] * scale
-            q, q_rate = zk.imag, (lam * zk).imag
-            for w in range(wheels):
-                under[w, k] += shapes[m, w, k] * q
-                under_rate[w, k] += shape_rates[m, w, k] * q + shapes[m, w, k] * q_rate
-            point[k] += at * q
+            point[k] += at * q[k]
+        for w in range(wheels):
+            for k in range(lo, hi):
+                phi = shapes[m, w, k]
+                under[w, k] += phi * q[k]
+                under_rate[w, k] += shape_rates[m, w, k] * q[k] + phi * q_rate[k]
 
 
 @_interruptible
@@ -148,15 +177,10 @@ def modal_states(loads, shapes, bridge, scales):
     """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n)."""
     cases, modes, wheels, n = shapes.shape
     forces, q, q_rate = np.empty((cases, modes, n)), np.empty((cases, modes, n)), np.empty((cases, modes, n))
-    z = np.empty(n, dtype=np.complex128)
     for c in range(cases):
         for m in range(modes):
             _modal_force(loads[c], shapes[c], scales[c, 0, m], m, 0, n, forces[c, m])
-            _recursion(forces[c, m], 0, n, bridge[c, 1, m], bridge[c, 2, m], bridge[c, 3, m], 0j, z, n)
-            for k in range(n):
-                zk = z[k] * scales[c, 1, m]
-                q[c, m, k] = zk.imag
-                q_rate[c, m, k] = (bridge[c, 0, m] * zk).imag
+            _modal_recursion(forces[c, m], 0, n, bridge[c, :, m], scales[c, 1, m], 0j, q[c, m], q_rate[c, m], n)
     return forces, q, q_rate
 
 
@@ -166,11 +190,11 @@ def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
     """:func:`_bridge_response` of each case of a batch, over the whole crossing: (B, W, n), (B, W, n) and (B, n)."""
     cases, modes, wheels, n = shapes.shape
     under, under_rate, point = np.empty((cases, wheels, n)), np.empty((cases, wheels, n)), np.empty((cases, n))
-    force, z = np.empty(n), np.empty(n, dtype=np.complex128)
+    work = np.empty((3, n))
     states, marked = np.zeros(modes, dtype=np.complex128), np.empty(modes, dtype=np.complex128)
     for c in range(cases):
         _bridge_response(loads[c], shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c], 0, n, states, n,
-                         marked, force, z, under[c], under_rate[c], point[c])  # fmt: skip
+                         marked, work, under[c], under_rate[c], point[c])  # fmt: skip
     return under, under_rate, point
 
 
@@ -221,7 +245,7 @@ def _add(target, factor, source):
 
 @njit(cache=True)
 def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed,
-          vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, force, z, complex_work,
+          vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, z, complex_work,
           deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
     """One pass of the paper's scheme over samples [lo, hi) on ``vector`` = [Y, Ẏ/ω₁] there: ``image`` =
     (I + B V) v, with the loads' departure V v and the response-point deflection of B V v. The vehicle's
@@ -241,7 +265,7 @@ def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scal
     if lo > 0:
         departure[:, lo - 1] = before[1]
     _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, lo, hi, bridge_states, mark,
-                     bridge_marked, force, z, response, response_rate, point)  # fmt: skip
+                     bridge_marked, per_mode, response, response_rate, point)  # fmt: skip
     for w in range(wheels):
         for k in range(m):
             image[w * m + k] = vector[w * m + k] + response[w, lo + k]
@@ -251,7 +275,7 @@ def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scal
 @njit(cache=True)
 def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_passes, restart, stall, history,
            weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, vehicle_states,
-           bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked, bridge_marked, force, z,
+           bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode, z,
            complex_work, fields, image, departure, point, basis, hessenberg, work, step, combination, current,
            current_residual, made_departure, made_point, made_vehicle, made_bridge):  # fmt: skip
     """GMRES on the fixed point over samples [lo, hi), the vehicle's poles and the bridge's modes entering
@@ -270,7 +294,7 @@ def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_
     total = 2 * size
     deflection, rate, response, response_rate = fields[0], fields[1], fields[2], fields[3]
     _pass(solution[:total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right,
-          feed, vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, force, z, complex_work,
+          feed, vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, z, complex_work,
           deflection, rate, response, response_rate, image, departure, point)  # fmt: skip
     for k in range(total):
         residual[k] = fixed[k] - image[k]
@@ -287,7 +311,7 @@ def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_
         at_start = history[count - 1]
         for j in range(restart):
             _pass(basis[j, :total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left,
-                  right, feed, vehicle_zero, bridge_zero, before_zero, mark, made_vehicle[j], made_bridge[j], force,
+                  right, feed, vehicle_zero, bridge_zero, before_zero, mark, made_vehicle[j], made_bridge[j], per_mode,
                   z, complex_work, deflection, rate, response, response_rate, image, made_departure[j],
                   made_point[j])  # fmt: skip
             count += 1
@@ -355,7 +379,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
     passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
     stalled, marched = np.zeros(cases, dtype=np.bool_), np.zeros((cases, 2), dtype=np.int64)
-    force, z, complex_work = np.empty(n), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
+    per_mode, z, complex_work = np.empty((3, n)), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
     fields = np.empty((4, wheels, n))  # deflection, rate, response and response rate of a pass
     fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     current, current_residual = np.empty(total), np.empty(total)
@@ -400,7 +424,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 count, _ = _gmres(window_fixed, window_solution, window_residual, lo, hi, keep, absolute, window_tol,
                                   max_iterations, restart, stall, window_history, weight, *model, vehicle_states,
                                   bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked,
-                                  bridge_marked, force, z, complex_work, fields, image, departure, at_point, basis,
+                                  bridge_marked, per_mode, z, complex_work, fields, image, departure, at_point, basis,
                                   hessenberg, work, step, combination, current, current_residual, made_departure,
                                   made_point, made_vehicle, made_bridge)  # fmt: skip
                 vehicle_states[:], bridge_states[:] = vehicle_marked, bridge_marked
@@ -414,7 +438,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 lo = keep
         count, stalled[c] = _gmres(fixed, solution, residual, 0, n, n, relative, tol, max_iterations, restart, stall,
                                    history[c], weight, *model, vehicle_zero, bridge_zero, before_zero, vehicle_zero,
-                                   bridge_zero, before_zero, vehicle_marked, bridge_marked, force, z, complex_work,
+                                   bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode, z, complex_work,
                                    fields, image, departure, at_point, basis, hessenberg, work, step, combination,
                                    current, current_residual, made_departure, made_point, made_vehicle,
                                    made_bridge)  # fmt: skip
