@@ -9,6 +9,7 @@ from typing import Protocol
 import numpy as np
 
 from . import compiled
+from .batch import stack
 from .bridge import ModalBridge, modal_recursion
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
@@ -265,18 +266,18 @@ class Grid:
         self.dt = t[:, 1] - t[:, 0]
         bridges = [c.bridge for c in self.crossings]
         speeds = np.array([c.speed for c in self.crossings])
-        offsets = np.stack([c.vehicle.axle_offsets for c in self.crossings])
+        offsets = stack([c.vehicle.axle_offsets for c in self.crossings])
         self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
         self.shapes = _per_case([b.shape for b in bridges], self.positions)  # (B, M, W, n)
         self.shape_rates = speeds[:, None, None, None] * _per_case([b.slope for b in bridges], self.positions)
-        self.point_shape = np.stack([_point_shape(c) for c in self.crossings])
-        self.modal_masses = np.stack([b.modal_masses for b in bridges])
-        frequencies, damping = np.stack([b.frequencies for b in bridges]), np.stack([b.damping for b in bridges])
+        self.point_shape = stack([_point_shape(c) for c in self.crossings])
+        self.modal_masses = stack([b.modal_masses for b in bridges])
+        frequencies, damping = stack([b.frequencies for b in bridges]), stack([b.damping for b in bridges])
         # the modes' recursion (core.compiled): the bridge's part of every pass
         self.bridge_recursion = modal_recursion(frequencies, damping, self.dt, self.modal_masses)
         profiles = [c.profile for c in self.crossings]
-        self.elevation = np.stack([p.height(x) for p, x in zip(profiles, self.positions, strict=True)])
-        self.elevation_rate = speeds[:, None, None] * np.stack(
+        self.elevation = stack([p.height(x) for p, x in zip(profiles, self.positions, strict=True)])
+        self.elevation_rate = speeds[:, None, None] * stack(
             [p.slope(x) for p, x in zip(profiles, self.positions, strict=True)]
         )
         self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt)
@@ -288,7 +289,7 @@ class Grid:
         keys = {c.batch_key(time_step) for c in crossings}
         if len(keys) != 1:
             raise ValueError(f"a batch needs crossings of the same shapes; got {len(keys)} kinds")
-        t = np.stack([c.times(time_step) for c in crossings])
+        t = stack([c.times(time_step) for c in crossings])
         return cls(crossings, t, entry=crossings[0].approach_samples(time_step))
 
     @property
@@ -325,7 +326,7 @@ class Grid:
         if not rise.any():
             return self.road_loads(self.elevation, self.elevation_rate)
         entered = self.positions >= 0  # the profile's own convention: the step holds from x = 0
-        times = np.stack([c.vehicle.axle_offsets / c.speed for c in self.crossings])  # (B, W)
+        times = stack([c.vehicle.axle_offsets / c.speed for c in self.crossings])  # (B, W)
         continuous = self.elevation - rise[:, None, None] * entered
         rises = np.broadcast_to(rise[:, None], times.shape)
         return self.road_loads(continuous, self.elevation_rate) + self.road_loads.steps(self.t, rises, times)

@@ -21,6 +21,7 @@ from functools import cached_property
 import numpy as np
 
 from . import compiled
+from .batch import stack
 from .convolution import hold_weights
 from .validation import check_number
 
@@ -191,8 +192,8 @@ class RoadLoads:
         self.batched = batched
         models = [v.road_model for v in vehicles]
         for name in ("poles", "feedthrough", "rate_feedthrough", "static_loads"):
-            setattr(self, name, np.stack([model[name] for model in models]))
-        left, right = np.stack([model["left"] for model in models]), np.stack([model["right"] for model in models])
+            setattr(self, name, stack([model[name] for model in models]))
+        left, right = stack([model["left"] for model in models]), stack([model["right"] for model in models])
         self.residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
         # The filter from u to the loads, by recursion (core.compiled). The model is real, so a complex pole's
         # conjugate adds the conjugate of its response: one of each pair is filtered, its output doubled.
