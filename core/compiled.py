@@ -43,47 +43,59 @@ def _interruptible(kernel):
 
 
 @njit(cache=True)
-def _recursion(samples, lo, hi, a, h, b, u, z, mark):
-    """``z`` over [lo, hi) = the first-order-hold convolution of ``samples`` with e^{λt}, a = e^{λΔt} (see
-    above), entered with the state ``u`` (at lo = 0 the convolution starts, and ``u`` is not used). The
-    samples are sharpened on the way, g − Δ²g / 12 inside the window (see :func:`core.convolution._sharpen`),
-    which reads samples[lo − 1]. Returns the state on reaching sample ``mark`` (lo < mark ≤ hi)."""
+def _recursion(g_real, g_imag, lo, hi, a, h, b, u, z_real, z_imag, mark):
+    """``z`` over [lo, hi) = the first-order-hold convolution of the complex samples ``g`` with e^{λt},
+    a = e^{λΔt} (see above), in real arithmetic, entered with the state ``u`` (at lo = 0 the convolution
+    starts, and ``u`` is not used). The samples are sharpened on the way, g − Δ²g / 12 inside the window
+    (see :func:`core.convolution._sharpen`), which reads sample lo − 1. Returns the state on reaching
+    sample ``mark`` (lo < mark ≤ hi)."""
     if lo == 0:
-        u = -h * samples[0]
-    marked = u
+        u_real = -(h.real * g_real[0] - h.imag * g_imag[0])
+        u_imag = -(h.real * g_imag[0] + h.imag * g_real[0])
+    else:
+        u_real, u_imag = u.real, u.imag
+    marked = complex(u_real, u_imag)
     for k in range(lo, hi):
-        g = samples[k]
+        x_real, x_imag = g_real[k], g_imag[k]
         if 0 < k < hi - 1:
-            g -= (samples[k + 1] - 2.0 * samples[k] + samples[k - 1]) / 12.0
-        z[k] = h * g + u
-        u = a * (u + b * g)
+            x_real -= (g_real[k + 1] - 2.0 * x_real + g_real[k - 1]) * (1.0 / 12.0)
+            x_imag -= (g_imag[k + 1] - 2.0 * x_imag + g_imag[k - 1]) * (1.0 / 12.0)
+        z_real[k] = h.real * x_real - h.imag * x_imag + u_real
+        z_imag[k] = h.real * x_imag + h.imag * x_real + u_imag
+        v_real = u_real + b.real * x_real - b.imag * x_imag
+        v_imag = u_imag + b.real * x_imag + b.imag * x_real
+        u_real, u_imag = a.real * v_real - a.imag * v_imag, a.real * v_imag + a.imag * v_real
         if k + 1 == mark:
-            marked = u
+            marked = complex(u_real, u_imag)
     return marked
 
 
 @njit(cache=True)
-def _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, states, mark, marked, combined, z,
-                       out):  # fmt: skip
+def _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, states, mark, marked, work, out):
     """The wheel loads' departure from static (W, samples [lo, hi)) when the surface under each tyre is
     lowered by ``deflection`` with ``rate`` (see :meth:`core.vehicle.RoadLoads.dynamic`), the poles
     entering with ``states`` and leaving theirs at ``mark`` in ``marked``. ``vehicle`` holds the poles'
     e^{λΔt}, head and body weights (3, poles); each pole s is driven by Σ_i right[s, i] u_i and loads
-    wheel o by Re(left[o, s] z_s); ``feed`` holds the feedthroughs of u and u̇ (2, W, W)."""
+    wheel o by Re(left[o, s] z_s); ``feed`` holds the feedthroughs of u and u̇ (2, W, W); ``work``
+    (4, n) takes a pole's input and output, real and imaginary parts."""
     wheels = deflection.shape[0]
     first = max(lo - 1, 0)
+    g_real, g_imag, z_real, z_imag = work[0], work[1], work[2], work[3]
     out[:, lo:hi] = 0.0
     for s in range(vehicle.shape[1]):
-        combined[first:hi] = 0.0
+        g_real[first:hi] = 0.0
+        g_imag[first:hi] = 0.0
         for i in range(wheels):
-            weight = right[s, i]
+            weight_real, weight_imag = right[s, i].real, right[s, i].imag
             for k in range(first, hi):
-                combined[k] += weight * deflection[i, k]
-        marked[s] = _recursion(combined, lo, hi, vehicle[0, s], vehicle[1, s], vehicle[2, s], states[s], z, mark)
+                g_real[k] += weight_real * deflection[i, k]
+                g_imag[k] += weight_imag * deflection[i, k]
+        marked[s] = _recursion(g_real, g_imag, lo, hi, vehicle[0, s], vehicle[1, s], vehicle[2, s], states[s], z_real,
+                               z_imag, mark)  # fmt: skip
         for o in range(wheels):
-            weight = left[o, s]
+            weight_real, weight_imag = left[o, s].real, left[o, s].imag
             for k in range(lo, hi):
-                out[o, k] += (weight * z[k]).real
+                out[o, k] += weight_real * z_real[k] - weight_imag * z_imag[k]
     for o in range(wheels):
         for i in range(wheels):
             d, c = feed[0, o, i], feed[1, o, i]
@@ -105,7 +117,7 @@ def _modal_force(loads, shapes, inverse_mass, m, lo, hi, force):
 
 @njit(cache=True)
 def _modal_recursion(force, lo, hi, mode, inverse_damped, u, q, q_rate, mark):
-    """A mode's q and q̇ over [lo, hi) under its modal ``force``: :func:`_recursion` in real arithmetic,
+    """A mode's q and q̇ over [lo, hi) under its modal ``force``: :func:`_recursion` of a real input,
     with q = Im(z)/ω_d and q̇ = Im(λz)/ω_d taken as it goes (it is the chain of dependent multiplications
     that sets the pace). ``mode`` holds λ, e^{λΔt} and the head and body weights; returns the state at
     ``mark``."""
@@ -162,12 +174,12 @@ def vehicle_departures(deflection, rate, vehicle, left, right, feed):
     """:func:`_vehicle_departure` of each case of a batch, over the whole crossing: arrays with a leading case axis."""
     cases, wheels, n = deflection.shape
     out = np.empty((cases, wheels, n))
-    combined, z = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
+    work = np.empty((4, n))
     states = np.zeros(vehicle.shape[2], dtype=np.complex128)
     marked = np.empty(vehicle.shape[2], dtype=np.complex128)
     for c in range(cases):
         _vehicle_departure(deflection[c], rate[c], vehicle[c], left[c], right[c], feed[c], 0, n, states, n, marked,
-                           combined, z, out[c])  # fmt: skip
+                           work, out[c])  # fmt: skip
     return out
 
 
@@ -245,8 +257,8 @@ def _add(target, factor, source):
 
 @njit(cache=True)
 def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed,
-          vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, z, complex_work,
-          deflection, rate, response, response_rate, image, departure, point):  # fmt: skip
+          vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, per_pole, deflection,
+          rate, response, response_rate, image, departure, point):  # fmt: skip
     """One pass of the paper's scheme over samples [lo, hi) on ``vector`` = [Y, Ẏ/ω₁] there: ``image`` =
     (I + B V) v, with the loads' departure V v and the response-point deflection of B V v. The vehicle's
     poles and the bridge's modes enter with their states, ``before`` holds the deflection and the
@@ -261,7 +273,7 @@ def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scal
             deflection[w, lo + k] = vector[w * m + k]
             rate[w, lo + k] = vector[size + w * m + k] / weight
     _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, vehicle_states, mark, vehicle_marked,
-                       complex_work, z, departure)  # fmt: skip
+                       per_pole, departure)  # fmt: skip
     if lo > 0:
         departure[:, lo - 1] = before[1]
     _bridge_response(departure, shapes, shape_rates, point_shape, bridge, scales, lo, hi, bridge_states, mark,
@@ -275,8 +287,8 @@ def _pass(vector, lo, hi, weight, shapes, shape_rates, point_shape, bridge, scal
 @njit(cache=True)
 def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_passes, restart, stall, history,
            weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right, feed, vehicle_states,
-           bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode, z,
-           complex_work, fields, image, departure, point, basis, hessenberg, work, step, combination, current,
+           bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode,
+           per_pole, fields, image, departure, point, basis, hessenberg, work, step, combination, current,
            current_residual, made_departure, made_point, made_vehicle, made_bridge):  # fmt: skip
     """GMRES on the fixed point over samples [lo, hi), the vehicle's poles and the bridge's modes entering
     with their states and ``before`` (see :func:`_pass`), from ``solution``, which it leaves holding the
@@ -294,7 +306,7 @@ def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_
     total = 2 * size
     deflection, rate, response, response_rate = fields[0], fields[1], fields[2], fields[3]
     _pass(solution[:total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left, right,
-          feed, vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, z, complex_work,
+          feed, vehicle_states, bridge_states, before, mark, vehicle_marked, bridge_marked, per_mode, per_pole,
           deflection, rate, response, response_rate, image, departure, point)  # fmt: skip
     for k in range(total):
         residual[k] = fixed[k] - image[k]
@@ -312,7 +324,7 @@ def _gmres(fixed, solution, residual, lo, hi, mark, scales_of_measure, tol, max_
         for j in range(restart):
             _pass(basis[j, :total], lo, hi, weight, shapes, shape_rates, point_shape, bridge, scales, vehicle, left,
                   right, feed, vehicle_zero, bridge_zero, before_zero, mark, made_vehicle[j], made_bridge[j], per_mode,
-                  z, complex_work, deflection, rate, response, response_rate, image, made_departure[j],
+                  per_pole, deflection, rate, response, response_rate, image, made_departure[j],
                   made_point[j])  # fmt: skip
             count += 1
             for i in range(j + 1):  # modified Gram–Schmidt
@@ -379,7 +391,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     loads, point, under = np.empty((cases, wheels, n)), np.empty((cases, n)), np.empty((cases, wheels, n))
     passes, history = np.zeros(cases, dtype=np.int64), np.zeros((cases, max_iterations))
     stalled, marched = np.zeros(cases, dtype=np.bool_), np.zeros((cases, 2), dtype=np.int64)
-    per_mode, z, complex_work = np.empty((3, n)), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
+    per_mode, per_pole = np.empty((3, n)), np.empty((4, n))  # a mode's and a pole's work
     fields = np.empty((4, wheels, n))  # deflection, rate, response and response rate of a pass
     fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     current, current_residual = np.empty(total), np.empty(total)
@@ -424,7 +436,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 count, _ = _gmres(window_fixed, window_solution, window_residual, lo, hi, keep, absolute, window_tol,
                                   max_iterations, restart, stall, window_history, weight, *model, vehicle_states,
                                   bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked,
-                                  bridge_marked, per_mode, z, complex_work, fields, image, departure, at_point, basis,
+                                  bridge_marked, per_mode, per_pole, fields, image, departure, at_point, basis,
                                   hessenberg, work, step, combination, current, current_residual, made_departure,
                                   made_point, made_vehicle, made_bridge)  # fmt: skip
                 vehicle_states[:], bridge_states[:] = vehicle_marked, bridge_marked
@@ -438,7 +450,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 lo = keep
         count, stalled[c] = _gmres(fixed, solution, residual, 0, n, n, relative, tol, max_iterations, restart, stall,
                                    history[c], weight, *model, vehicle_zero, bridge_zero, before_zero, vehicle_zero,
-                                   bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode, z, complex_work,
+                                   bridge_zero, before_zero, vehicle_marked, bridge_marked, per_mode, per_pole,
                                    fields, image, departure, at_point, basis, hessenberg, work, step, combination,
                                    current, current_residual, made_departure, made_point, made_vehicle,
                                    made_bridge)  # fmt: skip
