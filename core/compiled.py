@@ -11,7 +11,9 @@ with a = e^{λΔt}, h the kernel's head weight and b its body weight, on the sha
 The recursion costs O(samples) per mode with no padding and no transforms, so a whole coupled
 solve runs in compiled code with no Python between passes (tests/test_core/test_compiled.py
 checks it against the FFT convolution). The solve itself is GMRES on the fixed point, as
-:func:`core.coupling.solve_gmres` describes.
+:func:`core.coupling.solve_gmres` describes. The recursion's state u_k is all a filter carries
+from the past, so a pass can start anywhere: the march solves the crossing a window at a time,
+each window entering with the states the one before left.
 """
 
 from __future__ import annotations

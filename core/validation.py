@@ -29,7 +29,7 @@ def check_number(
     high_open: bool = False,
 ) -> float:
     """Return ``value`` as a float, or raise if it is not a finite number in range."""
-    if isinstance(value, bool) or not isinstance(value, Real):
+    if type(value) is not float and (isinstance(value, bool) or not isinstance(value, Real)):  # floats skip the ABC
         raise ValueError(f"{name} = {value!r} is not a number; expected {_describe(low, high, low_open, high_open)}")
     value = float(value)
     if not math.isfinite(value):

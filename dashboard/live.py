@@ -215,9 +215,9 @@ class CasePlots:
             residuals = data["residuals"]
             iterative = data["method"] == "iterative" and len(residuals)
             title = f"Convergence: {len(residuals)} iterations" if iterative else "Convergence: direct solve"
-            if iterative and data.get("windows"):
-                title = (f"Convergence: marched through {data['windows']} windows ({data['window_passes']} passes), "
-                         f"then {len(residuals)} over the whole crossing")  # fmt: skip
+            if iterative and data["windows"]:
+                count = len(residuals)
+                title = f"Convergence: marched in {data['windows']} windows, then {count} iteration{'s' * (count > 1)}"
             if plot.title.text != title:
                 plot.title.text = title
             if iterative and self._tolerance.location != data["tol"]:

@@ -164,3 +164,16 @@ def test_an_internal_error_keeps_the_session_and_the_last_result(app, monkeypatc
     monkeypatch.setattr(tasks, "simulate", broken)
     app.alpha = 0.2
     assert "internal error (RuntimeError: numerics on fire)" in app.status and app.result is good
+
+
+def test_the_convergence_plot_tells_how_the_march_went():
+    from dashboard.live import CasePlots, frame
+
+    plots = CasePlots()
+    marched = simulate(Case())
+    plots.update(frame(marched, "time", axle=0))
+    title = plots.convergence.title.text
+    assert title == f"Convergence: marched in {marched.windows} windows, then 1 iteration"
+    np.testing.assert_allclose(plots.sources["convergence"].data["residual"], marched.residuals)
+    plots.update(frame(simulate(Case(), update="gmres"), "time", axle=0))
+    assert plots.convergence.title.text == "Convergence: 8 iterations"
