@@ -1,4 +1,4 @@
-"""Arrays of a batch of cases: the case axis first."""
+"""What a batch of cases shares: arrays with the case axis first, and memos of what alike cases compute alike."""
 
 from __future__ import annotations
 
@@ -12,3 +12,21 @@ def stack(arrays) -> np.ndarray:
     if len(arrays) == 1:
         return np.asarray(arrays[0])[None].copy()
     return np.stack(arrays)
+
+
+class Memo:
+    """What alike cases of a study compute alike, kept by a key of primitives and forgotten all at once
+    when ``size`` keys are held: a study repeats a few keys, and a server must not grow without bound."""
+
+    def __init__(self, size: int):
+        self.size, self._values = size, {}
+
+    def get(self, key, compute):
+        """The value kept for ``key``, else ``compute()``, kept; nothing is kept for a key of None."""
+        if key is None:
+            return compute()
+        if key not in self._values:
+            if len(self._values) >= self.size:
+                self._values.clear()
+            self._values[key] = compute()
+        return self._values[key]

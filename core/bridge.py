@@ -21,12 +21,13 @@ import numpy as np
 from scipy import linalg
 from scipy.interpolate import CubicSpline
 
+from .batch import Memo
 from .convolution import FilterBank, exponential_kernels, hold_weights
 from .statics import BeamStatics
 from .validation import check_integer, check_number
 
 ShapeFunction = Callable[[np.ndarray], np.ndarray]
-_MEASURED: dict = {}  # ModalBridge.shape_measures of tabulated shapes, by the shapes' key
+_MEASURED = Memo(64)  # ModalBridge.shape_measures of tabulated shapes, by the shapes' key
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,19 +100,15 @@ class ModalBridge:
         exact = getattr(self.shape, "measures", None)
         if exact is not None:
             return exact()
-        key = getattr(self.shape, "key", None)
-        if key is not None and key in _MEASURED:  # the same shapes on another bridge object (a study's cases)
-            return _MEASURED[key]
+        # the same shapes on another bridge object (a study's cases) are measured once
+        return _MEASURED.get(getattr(self.shape, "key", None), self._measure_shapes)
+
+    def _measure_shapes(self):
         x = np.linspace(0.0, self.span, 4097)
         shapes = np.abs(self.shape(x))
         peaks = shapes.max(axis=1)
         wavenumbers = np.max(np.abs(self.slope(x)), axis=1) / peaks
-        measures = peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
-        if key is not None:
-            if len(_MEASURED) >= 64:
-                _MEASURED.clear()
-            _MEASURED[key] = measures
-        return measures
+        return peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
 
     @classmethod
     def simply_supported(

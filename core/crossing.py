@@ -9,7 +9,7 @@ from typing import Protocol
 import numpy as np
 
 from . import compiled
-from .batch import stack
+from .batch import Memo, stack
 from .bridge import ModalBridge, modal_recursion
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
@@ -96,10 +96,12 @@ class Crossing:
 
         Uses the modal model itself, so the quasi-static response tends to exactly 1.
         """
-        bridge = self.bridge
-        shapes, at_point = _static_sweep(bridge, self.vehicle.axle_offsets, self.response_point)
-        at_point = at_point / (bridge.modal_masses * bridge.frequencies**2)
-        largest = float(np.max(np.abs(np.einsum("n,nwk,w->k", at_point, shapes, self.vehicle.static_loads))))
+        bridge, vehicle = self.bridge, self.vehicle
+        shape_key = getattr(bridge.shape, "key", None)
+        key = None if shape_key is None else (
+            shape_key, vehicle.axle_offsets.tobytes(), self.response_point, vehicle.static_loads.tobytes(),
+            bridge.modal_masses.tobytes(), bridge.frequencies.tobytes())  # fmt: skip
+        largest = _STATIC.get(key, lambda: _largest_static(bridge, vehicle, self.response_point))
         if not largest > 0:
             raise ValueError(
                 f"the static deflection at the response point x = {self.response_point:g} m is zero "
@@ -204,25 +206,28 @@ class Crossing:
                 vehicle.mass.shape[0], self.bridge.modes)  # fmt: skip
 
 
-_SWEPT: dict = {}  # _static_sweep's shapes, by the bridge's shapes, the axles and the response point
+# Kept for alike bridges and vehicles, as every case of a study has them:
+_SWEPT = Memo(16)  # _static_sweep's shapes, by the bridge's shapes, the axles and the response point
+_STATIC = Memo(64)  # y_st, by those and the static loads, modal masses and frequencies
 
 
 def _static_sweep(bridge: ModalBridge, offsets: np.ndarray, point: float) -> tuple[np.ndarray, np.ndarray]:
     """φ_n under each wheel (modes, wheels, k) as the vehicle's leading wheel sweeps the deck, and with each
-    wheel at the response point: where the static deflection there may peak; and φ_n at the point. Kept for
-    alike bridges and vehicles, as every case of a study has them."""
+    wheel at the response point: where the static deflection there may peak; and φ_n at the point."""
     key = getattr(bridge.shape, "key", None)
-    known = None if key is None else (key, offsets.tobytes(), point)
-    if known is not None and known in _SWEPT:
-        return _SWEPT[known]
-    sweep = np.linspace(0, bridge.span + offsets.max(), 2001)
-    lead = np.concatenate([sweep, point + offsets])
-    swept = bridge.shape(lead[None, :] - offsets[:, None]), bridge.shape(np.array([point]))[:, 0]
-    if known is not None:
-        if len(_SWEPT) >= 16:
-            _SWEPT.clear()
-        _SWEPT[known] = swept
-    return swept
+
+    def sweep():
+        lead = np.concatenate([np.linspace(0, bridge.span + offsets.max(), 2001), point + offsets])
+        return bridge.shape(lead[None, :] - offsets[:, None]), bridge.shape(np.array([point]))[:, 0]
+
+    return _SWEPT.get(None if key is None else (key, offsets.tobytes(), point), sweep)
+
+
+def _largest_static(bridge: ModalBridge, vehicle: LumpedVehicle, point: float) -> float:
+    """The largest static deflection at ``point`` under the vehicle's static loads, wherever it stands."""
+    shapes, at_point = _static_sweep(bridge, vehicle.axle_offsets, point)
+    at_point = at_point / (bridge.modal_masses * bridge.frequencies**2)
+    return float(np.max(np.abs(np.einsum("n,nwk,w->k", at_point, shapes, vehicle.static_loads))))
 
 
 def _point_shape(crossing: Crossing) -> np.ndarray:

@@ -26,7 +26,7 @@ from .results import error_measures
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, simulate_crossings
 from .validation import check_integer, check_number
 
-COLUMNS = (*NONDIMENSIONAL, "std_error", "max_error", "converged", "iterations")
+COLUMNS = (*NONDIMENSIONAL, "std_error", "max_error", "converged", "iterations", "window_passes")
 BATCH = 96  # cases per batch: large enough to amortise numpy's call overhead, small enough for the cache
 MAX_CASES = 100_000  # a study's size, checked before anything is allocated
 
@@ -76,7 +76,8 @@ class SweepTable:
     ----------
     columns : dict of ndarray
         ``alpha``, ``gamma``, ``kappa``, ``zeta_v``, ``zeta_b``, ``bump``, ``std_error``
-        and ``max_error`` (fractions), ``converged`` (bool) and ``iterations``.
+        and ``max_error`` (fractions), ``converged`` (bool), ``iterations`` (passes over the whole
+        crossing) and ``window_passes`` (the march's passes over its windows; see :class:`core.Result`).
     complete : bool
         False when the sweep was cancelled: the table then holds the cases done so far.
     total : int
@@ -101,13 +102,19 @@ class SweepTable:
         names = (*COLUMNS, *(("seed",) if seeded else ()), *extra)
         stream.write(",".join(names) + "\n")
         for row in zip(*(self.columns[name] for name in names), strict=True):
-            values = [f"{value:.10g}" for value in row[:8]] + [str(bool(row[8])).lower(), str(int(row[9]))]
-            values += [str(int(row[10]))] if seeded else []
-            values += [f"{value:.10g}" for value in row[len(names) - len(extra) :]]
-            stream.write(",".join(values) + "\n")
+            stream.write(",".join(_cell(name, value) for name, value in zip(names, row, strict=True)) + "\n")
 
 
 SWEEPABLE = (*NONDIMENSIONAL, "seed")
+def _cell(name: str, value) -> str:
+    """One cell of a table's CSV: the flag as true or false, counts as integers, numbers to 10 digits."""
+    if name == "converged":
+        return str(bool(value)).lower()
+    if name in ("iterations", "window_passes", "seed"):
+        return str(int(value))
+    return f"{value:.10g}"
+
+
 PHYSICAL_COLUMNS = ("speed_kmh", "vehicle_mass_t", "step_mm")  # added by the command line, in these units
 TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.26 s of solving (benchmarks/bench_dask.py)
 
@@ -197,9 +204,6 @@ def check_size(values: dict[str, np.ndarray]) -> int:
     return total
 
 
-OUTPUTS = ("std_error", "max_error", "converged", "iterations")
-
-
 def sweep(
     values: dict[str, Iterable[float]],
     base: Case | None = None,
@@ -269,6 +273,7 @@ def sweep(
     columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
     columns["converged"] = outputs["converged"][rows]
     columns["iterations"] = outputs["iterations"][rows].astype(int)
+    columns["window_passes"] = outputs["window_passes"][rows].astype(int)
     columns.update({name: outputs[name][rows] for effect in effects for name in effect_columns(effect)})
     if "seed" in values:
         columns["seed"] = grid.values("seed", rows).astype(int)
@@ -344,7 +349,7 @@ def effect_columns(effect) -> tuple[str, str]:
 
 
 def _empty_outputs(count: int, effects=()) -> dict[str, np.ndarray]:
-    outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations")}
+    outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations", "window_passes")}
     outputs["converged"] = np.zeros(count, dtype=bool)
     outputs.update({name: np.full(count, np.nan) for effect in effects for name in effect_columns(effect)})
     return outputs
@@ -371,6 +376,7 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
             outputs["std_error"][chunk], outputs["max_error"][chunk] = sigma, largest
             outputs["converged"][chunk] = [result.converged for result in results]
             outputs["iterations"][chunk] = [result.iterations for result in results]
+            outputs["window_passes"][chunk] = [result.window_passes for result in results]
             for k, effect in enumerate(effects):
                 daf, peak = effect_columns(effect)
                 dafs = [result.effects[k].daf() for result in results]

@@ -754,13 +754,13 @@ def format_sweep(table, seconds: float, csv_path=None) -> str:
     varied = [name for name in CASE_FIELDS if len(np.unique(table[name])) > 1]
     shown = range(len(table)) if len(table) <= 20 else np.argsort(sigma)[::-1][:10]
     lines.append("every case:" if len(table) <= 20 else "the 10 largest σ_ε:")
-    header = "  ".join(f"{name:>8s}" for name in varied) + "   σ_ε (%)  max|ε| (%)  iterations"
+    header = "  ".join(f"{name:>8s}" for name in varied) + "   σ_ε (%)  max|ε| (%)  iterations  window passes"
     lines.append("  " + header)
     for row in shown:
         cells = "  ".join(f"{table[name][row]:8.4g}" for name in varied)
         flag = "" if table["converged"][row] else "  NOT CONVERGED"
         lines.append(f"  {cells}   {100 * sigma[row]:7.2f}  {100 * table['max_error'][row]:10.2f}  "
-                     f"{table['iterations'][row]:10d}{flag}")  # fmt: skip
+                     f"{table['iterations'][row]:10d}  {table['window_passes'][row]:13d}{flag}")  # fmt: skip
     if csv_path is not None:
         lines.append(f"wrote {csv_path}")
     return "\n".join(lines)

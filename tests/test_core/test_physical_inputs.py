@@ -49,9 +49,9 @@ def test_a_sweep_in_physical_units_has_both_kinds_of_column(tmp_path, capsys):
     capsys.readouterr()
     lines = path.read_text().splitlines()
     header = lines[0].split(",")
-    assert header[:10] == ["alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump", "std_error", "max_error",
-                           "converged", "iterations"]  # fmt: skip
-    assert header[10:] == ["speed_kmh", "vehicle_mass_t", "step_mm"]
+    assert header[:11] == ["alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump", "std_error", "max_error",
+                           "converged", "iterations", "window_passes"]  # fmt: skip
+    assert header[11:] == ["speed_kmh", "vehicle_mass_t", "step_mm"]
     rows = [dict(zip(header, line.split(","), strict=True)) for line in lines[1:]]
     assert [float(r["speed_kmh"]) for r in rows[::2]] == pytest.approx([40, 80, 120, 160])
     assert [float(r["step_mm"]) for r in rows[:2]] == pytest.approx([0, 10])

@@ -21,6 +21,7 @@ def _assert_rows_equal_single_solves(table, base, names):
         assert table["std_error"][row] == pytest.approx(single.std_error, abs=1e-12, rel=0)
         assert table["max_error"][row] == pytest.approx(single.max_error, abs=1e-12, rel=0)
         assert table["iterations"][row] == single.iterations and table["converged"][row] == single.converged
+        assert table["window_passes"][row] == single.window_passes
 
 
 def test_batched_results_equal_single_solves():
@@ -58,8 +59,10 @@ def test_rows_follow_the_grid_and_hold_the_contract_columns():
     table.to_csv(stream)
     lines = stream.getvalue().splitlines()
     assert (
-        lines[0] == ",".join(COLUMNS) and len(lines) == 5 and lines[1].endswith(",true," + str(table["iterations"][0]))
-    )
+        lines[0] == ",".join(COLUMNS) and len(lines) == 5
+        and lines[1].endswith(f",true,{table['iterations'][0]},{table['window_passes'][0]}")
+    )  # fmt: skip
+    assert table["window_passes"][0] > 0  # the march
 
 
 @pytest.mark.parametrize(

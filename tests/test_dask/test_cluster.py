@@ -35,7 +35,7 @@ def assert_same_rows(one: list[dict], other: list[dict]) -> None:
     assert len(one) == len(other) and list(one[0]) == list(other[0])
     for first, second in zip(one, other, strict=True):
         for name, value in first.items():
-            if value in ("true", "false") or name in ("iterations", "converged"):
+            if value in ("true", "false") or name in ("iterations", "window_passes", "converged"):
                 assert value == second[name]
             else:
                 assert float(second[name]) == pytest.approx(float(value), rel=1e-12, abs=1e-15), name
