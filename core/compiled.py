@@ -424,6 +424,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
             # March: each window's coupled answer by GMRES, the states carried from the one before.
             absolute[0], absolute[1] = np.max(np.abs(fixed[:size])), np.max(np.abs(fixed[size:]))
             vehicle_states[:], bridge_states[:], before[:, :] = 0.0, 0.0, 0.0
+            held = np.zeros((2, wheels))
             lo = 0
             while lo < n:
                 keep = n if lo + window + window // 2 >= n else lo + window
@@ -434,7 +435,10 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                     for k in range(m):
                         window_fixed[w * m + k] = fixed[w * n + lo + k]
                         window_fixed[part + w * m + k] = fixed[size + w * n + lo + k]
-                window_solution[: 2 * part] = window_fixed[: 2 * part]
+                for w in range(wheels):  # the start: the uncoupled answer with the last window's correction held
+                    for k in range(m):
+                        window_solution[w * m + k] = window_fixed[w * m + k] + held[0, w]
+                        window_solution[part + w * m + k] = window_fixed[part + w * m + k] + held[1, w]
                 count, _ = _gmres(window_fixed, window_solution, window_residual, lo, hi, keep, absolute, window_tol,
                                   max_iterations, restart, stall, window_history, weight, *model, vehicle_states,
                                   bridge_states, before, vehicle_zero, bridge_zero, before_zero, vehicle_marked,
@@ -444,6 +448,9 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 vehicle_states[:], bridge_states[:] = vehicle_marked, bridge_marked
                 for w in range(wheels):
                     before[0, w], before[1, w] = window_solution[w * m + keep - 1 - lo], departure[w, keep - 1]
+                    last = w * m + keep - 1 - lo
+                    held[0, w] = window_solution[last] - window_fixed[last]
+                    held[1, w] = window_solution[part + last] - window_fixed[part + last]
                     for k in range(keep - lo):
                         solution[w * n + lo + k] = window_solution[w * m + k]
                         solution[size + w * n + lo + k] = window_solution[part + w * m + k]
