@@ -110,6 +110,15 @@ class ModalBridge:
         wavenumbers = np.max(np.abs(self.slope(x)), axis=1) / peaks
         return peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
 
+    @functools.cached_property
+    def quasi_static_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """What :attr:`core.crossing.Crossing.resolved_modes` needs of the bridge alone: each mode's share of
+        the static flexibility under a load at its peak, φ̂_n² / (M_n ω_n²) normalised; how abruptly a load
+        arrives on it; its wavenumber over its frequency, k_n / ω_n (s/m); and which mode is the slowest."""
+        peaks, wavenumbers, abrupt = self.shape_measures
+        flexibility = peaks**2 / (self.modal_masses * self.frequencies**2)
+        return flexibility / flexibility.sum(), abrupt, wavenumbers / self.frequencies, int(np.argmin(self.frequencies))
+
     @classmethod
     def simply_supported(
         cls, span: float, mass_per_length: float, omega_1: float, damping: float, modes: int = 3

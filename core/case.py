@@ -213,6 +213,13 @@ class Case:
 
     def replace(self, **changes) -> Case:
         """A copy with some fields changed (validated again)."""
+        if self.modes_table is None and changes.keys() <= _ALONE:  # a study's step: check only what changed
+            copy = object.__new__(Case)
+            for name in _FIELDS:
+                object.__setattr__(copy, name, self.__dict__[name])
+            for name, value in changes.items():
+                object.__setattr__(copy, name, PARAMETERS[name].check(value))
+            return copy
         values = {f.name: getattr(self, f.name) for f in fields(self)}
         unknown = set(changes) - set(values)
         if unknown:
@@ -407,6 +414,10 @@ class Case:
         point = bridge.response_point if self.response_point is None else self.response_point
         return Crossing(bridge, self.vehicle_model(), self.profile(), self.speed, point,
                         self.approach_length)  # fmt: skip
+
+
+_FIELDS = tuple(field.name for field in fields(Case))
+_ALONE = frozenset((*NONDIMENSIONAL, "seed"))  # fields whose checks involve no other field
 
 
 @lru_cache(maxsize=256)

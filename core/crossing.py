@@ -129,14 +129,11 @@ class Crossing:
         amplification ((ω_load / ω_n)²), on its share s_n of the static flexibility under a load.
         """
         bridge = self.bridge
-        peaks, wavenumbers, abrupt = bridge.shape_measures
-        flexibility = peaks**2 / (bridge.modal_masses * bridge.frequencies**2)
-        share = flexibility / flexibility.sum()
-        missed = share * (abrupt + self.speed * wavenumbers / bridge.frequencies
-                          + (self.load_band / bridge.frequencies) ** 2)  # fmt: skip
+        share, abrupt, passage, slowest = bridge.quasi_static_terms
+        missed = share * (abrupt + self.speed * passage + (self.load_band / bridge.frequencies) ** 2)
         near_its_forcing = bridge.frequencies <= QUASI_STATIC_ABOVE * self.forcing_frequencies
         resolved = near_its_forcing | (missed >= QUASI_STATIC_ERROR)
-        resolved[np.argmin(bridge.frequencies)] = True
+        resolved[slowest] = True
         return resolved
 
     @cached_property

@@ -156,14 +156,21 @@ class LumpedVehicle:
         input_matrix = np.concatenate([m_inv @ a.T @ ct, a.T @ kt - damping @ m_inv @ a.T @ ct], axis=0)
         output_matrix = np.concatenate([-kt @ a, -ct @ a @ m_inv], axis=1)
         poles, modes = np.linalg.eig(state_matrix)
-        # LAPACK returns a complex pole's conjugate, with the conjugate eigenvector, beside it
-        upper = poles.imag > 0
-        real = poles.imag == 0
+        poles = poles.astype(complex)
+        left = (output_matrix @ modes).astype(complex)  # (wheels, states)
+        right = np.linalg.solve(modes, input_matrix).astype(complex)  # (states, wheels)
+        # The filter from u to the loads, by recursion (core.compiled). The model is real, so a complex pole's
+        # conjugate adds the conjugate of its response: one of each pair is filtered, its output doubled.
+        # (LAPACK returns a complex pole's conjugate, with the conjugate eigenvector, beside it.)
+        filtered = np.flatnonzero(poles.imag >= 0)
+        doubled = np.where(poles[filtered].imag > 0, 2.0, 1.0)
         return {
-            "filtered": np.flatnonzero(upper | real),
-            "poles": poles.astype(complex),
-            "left": (output_matrix @ modes).astype(complex),  # (wheels, states)
-            "right": np.linalg.solve(modes, input_matrix).astype(complex),  # (states, wheels)
+            "poles": poles,
+            "left": left,
+            "right": right,
+            "filtered_poles": poles[filtered],
+            "filtered_left": left[:, filtered] * doubled,
+            "filtered_right": right[filtered],
             "feedthrough": kt - ct @ a @ m_inv @ a.T @ ct,
             "rate_feedthrough": ct,
             "static_loads": self.static_loads,
@@ -172,6 +179,13 @@ class LumpedVehicle:
     def load_model(self, dt: float) -> RoadLoads:
         """The wheel loads' response to surface elevations sampled every ``dt`` s."""
         return RoadLoads([self], np.array([dt]), batched=False)
+
+
+def _padded(values: np.ndarray, count: int, axis: int) -> np.ndarray:
+    """``values`` with zeros appended along ``axis`` up to ``count``."""
+    widths = [(0, 0)] * values.ndim
+    widths[axis] = (0, count - values.shape[axis])
+    return np.pad(values, widths) if widths[axis][1] else values
 
 
 class RoadLoads:
@@ -191,25 +205,21 @@ class RoadLoads:
     def __init__(self, vehicles, dt: np.ndarray, batched: bool = True):
         self.batched = batched
         models = [v.road_model for v in vehicles]
-        for name in ("poles", "feedthrough", "rate_feedthrough", "static_loads"):
+        for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads"):
             setattr(self, name, stack([model[name] for model in models]))
-        left, right = stack([model["left"] for model in models]), stack([model["right"] for model in models])
-        self.residues = left[:, :, None, :] * right.transpose(0, 2, 1)[:, None, :, :]  # (B, out, in, states)
-        # The filter from u to the loads, by recursion (core.compiled). The model is real, so a complex pole's
-        # conjugate adds the conjugate of its response: one of each pair is filtered, its output doubled.
-        kept = [model["filtered"] for model in models]
-        count = max(len(members) for members in kept)
-        poles = np.zeros((len(models), count), dtype=complex)
-        self.filtered_left = np.zeros((len(models), left.shape[1], count), dtype=complex)
-        self.filtered_right = np.zeros((len(models), count, right.shape[2]), dtype=complex)
-        for case, (model, members) in enumerate(zip(models, kept, strict=True)):  # padded with silent poles
-            factor = np.where(np.abs(model["poles"][members].imag) > 0, 2.0, 1.0)
-            poles[case, : len(members)] = model["poles"][members]
-            self.filtered_left[case, :, : len(members)] = model["left"][:, members] * factor
-            self.filtered_right[case, : len(members)] = model["right"][members]
+        # Padded with silent poles where the vehicles' counts of filtered poles differ.
+        count = max(len(model["filtered_poles"]) for model in models)
+        for name, axis in (("filtered_poles", 0), ("filtered_left", 1), ("filtered_right", 0)):
+            setattr(self, name, stack([_padded(model[name], count, axis) for model in models]))
         dt = np.asarray(dt, dtype=float)[:, None]
+        poles = self.filtered_poles
         self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, filtered poles)
         self.feeds = np.stack([self.feedthrough, self.rate_feedthrough], axis=1)  # (B, 2, wheels, wheels)
+
+    @cached_property
+    def residues(self) -> np.ndarray:
+        """Each pole's rank-one gain from a wheel's elevation to a wheel's load (B, out, in, states)."""
+        return self.left[:, :, None, :] * self.right.transpose(0, 2, 1)[:, None, :, :]
 
     def take(self, members: np.ndarray) -> RoadLoads:
         """The same loads model restricted to the cases ``members``: every array has the case axis first."""
