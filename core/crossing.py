@@ -291,8 +291,13 @@ class Grid:
         keys = {c.batch_key(time_step) for c in crossings}
         if len(keys) != 1:
             raise ValueError(f"a batch needs crossings of the same shapes; got {len(keys)} kinds")
-        t = stack([c.times(time_step) for c in crossings])
-        return cls(crossings, t, entry=crossings[0].approach_samples(time_step))
+        entry = crossings[0].approach_samples(time_step)
+        if entry:  # each approach is checked against the samples allowed as its times are made
+            t = stack([c.times(time_step) for c in crossings])
+        else:  # Crossing.times of each, at once
+            durations = np.array([c.duration for c in crossings])
+            t = durations[:, None] * np.linspace(0.0, 1.0, crossings[0].sample_count(time_step))
+        return cls(crossings, t, entry=entry)
 
     @property
     def crossing(self) -> Crossing:
