@@ -100,8 +100,8 @@ def main() -> None:
 
     fig4 = Case()
     ivp = median_seconds(lambda: solve_ivp_fig4(fig4), repeats=3)
-    iterative = median_seconds(lambda: simulate(fig4), repeats=31)
-    monolithic = median_seconds(lambda: simulate(fig4, method="monolithic"), repeats=31)
+    iterative = median_seconds(lambda: simulate(fig4), repeats=101)
+    monolithic = median_seconds(lambda: simulate(fig4, method="monolithic"), repeats=101)
     print("Engine benchmark (medians; ratios against baselines timed in this run)\n")
     print(f"  baseline: solve_ivp DOP853 rtol 1e-8, coupled + uncoupled Fig. 4 case: {1e3 * ivp:.1f} ms\n")
     row("Fig. 4 case, iterative, default tolerance", f"{1e3 * iterative:.2f} ms, {ivp / iterative:.0f}x solve_ivp",
