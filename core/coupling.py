@@ -155,6 +155,7 @@ def iterate(
 _STALL = 0.5  # GMRES gives up when a cycle of KRYLOV_VECTORS passes does not halve its residual
 KRYLOV_VECTORS = 40  # kept before GMRES restarts: memory is (KRYLOV_VECTORS + 1) × 2 × wheels per sample
 MARCH_WINDOW = 0.75  # periods of the bridge's slowest mode kept by each window of the march
+MARCH_BEYOND = 6  # windows a crossing must exceed to be marched
 WINDOW_TOLERANCE = 0.25  # of tol, on the residual in each window, measured against the whole crossing's deflection
 
 
@@ -174,17 +175,20 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march
     monolithic route.
 
     GMRES over the whole crossing needs more passes the longer the crossing, as a correction travels
-    along it. With ``march``, a crossing longer than two windows of MARCH_WINDOW periods of the
-    bridge's slowest mode is first marched: each window's coupled answer by GMRES (to WINDOW_TOLERANCE
-    × ``tol`` of the whole crossing's uncoupled deflection), the vehicle's and the bridge's states
-    carried into the next, so the passes per window do not grow with the crossing. The sharpened
+    along it. With ``march``, a crossing longer than MARCH_BEYOND windows of MARCH_WINDOW periods of
+    the bridge's slowest mode is first marched (a shorter one costs less whole): each window's
+    coupled answer by GMRES (to WINDOW_TOLERANCE × ``tol`` of the whole crossing's uncoupled
+    deflection), the vehicle's and the bridge's states carried into the next, so the passes per
+    window do not grow with the crossing. The sharpened
     hold reads one sample ahead, so a window solves a few samples beyond those it keeps. The marched
     answer is then GMRES's start on the whole crossing, whose first pass measures its residual; the
     route is "march".
     """
     under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
     slowest = np.array([crossing.bridge.frequencies.min() for crossing in grid.crossings])
-    windows = np.rint(MARCH_WINDOW * 2 * np.pi / (slowest * grid.dt) if march else 0 * slowest).astype(np.int64)
+    windows = np.rint(MARCH_WINDOW * 2 * np.pi / (slowest * grid.dt)).astype(np.int64)
+    if not march or grid.t.shape[1] <= MARCH_BEYOND * windows.max():
+        windows[:] = 0  # a short crossing costs less whole
     road = grid.road_loads
     loads, deflection, under_wheels, passes, history, stalled, marched = compiled.solve_gmres(
         grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)), 1 / slowest,

@@ -104,9 +104,11 @@ def test_the_marchs_passes_do_not_grow_with_the_crossing():
     assert whole_long.iterations >= 4 * whole_short.iterations
 
 
-def test_a_crossing_shorter_than_two_windows_is_not_marched():
-    fast = simulate(Case(alpha=0.5))
+@pytest.mark.parametrize("alpha", [0.15, 0.5])
+def test_a_crossing_of_six_windows_or_fewer_is_not_marched(alpha):
+    fast = simulate(Case(alpha=alpha))
     assert fast.route == "gmres" and fast.windows == 0 and fast.converged
+    assert "marched" not in fast.message
 
 
 def test_the_papers_tolerance_converges_in_a_few_iterations_near_the_tight_answer():
