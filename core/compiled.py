@@ -407,7 +407,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
     vehicle_zero, bridge_zero = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
     vehicle_states, bridge_states = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
     vehicle_marked, bridge_marked = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
-    before_zero, before = np.zeros((2, wheels)), np.zeros((2, wheels))
+    before_zero, before, held = np.zeros((2, wheels)), np.zeros((2, wheels)), np.zeros((2, wheels))
     window_fixed, window_solution, window_residual = np.empty(total), np.empty(total), np.empty(total)
     window_history = np.empty(max_iterations)
     relative, absolute = np.array([-1.0, -1.0]), np.empty(2)
@@ -423,8 +423,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
         if window > 0 and n > 2 * window:
             # March: each window's coupled answer by GMRES, the states carried from the one before.
             absolute[0], absolute[1] = np.max(np.abs(fixed[:size])), np.max(np.abs(fixed[size:]))
-            vehicle_states[:], bridge_states[:], before[:, :] = 0.0, 0.0, 0.0
-            held = np.zeros((2, wheels))
+            vehicle_states[:], bridge_states[:], before[:, :], held[:, :] = 0.0, 0.0, 0.0, 0.0
             lo = 0
             while lo < n:
                 keep = n if lo + window + window // 2 >= n else lo + window
@@ -446,9 +445,9 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                                   hessenberg, work, step, combination, current, current_residual, made_departure,
                                   made_point, made_vehicle, made_bridge)  # fmt: skip
                 vehicle_states[:], bridge_states[:] = vehicle_marked, bridge_marked
-                for w in range(wheels):
-                    before[0, w], before[1, w] = window_solution[w * m + keep - 1 - lo], departure[w, keep - 1]
+                for w in range(wheels):  # carried: the last kept sample's deflection and departure, and correction
                     last = w * m + keep - 1 - lo
+                    before[0, w], before[1, w] = window_solution[last], departure[w, keep - 1]
                     held[0, w] = window_solution[last] - window_fixed[last]
                     held[1, w] = window_solution[part + last] - window_fixed[part + last]
                     for k in range(keep - lo):
