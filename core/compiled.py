@@ -379,8 +379,8 @@ WINDOW_OVERLAP = 4  # samples a window solves beyond those it keeps: the sharpen
 def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rates, point_shape, bridge, scales,
                 vehicle, left, right, feed, tol, max_iterations, restart, stall, windows, window_tol):  # fmt: skip
     """GMRES on the fixed point of each case of a batch (arrays with a leading case axis), as
-    :func:`core.coupling.solve_gmres` describes, from the answer marched window by window when the
-    crossing is longer than two of the case's ``windows`` (samples; 0 for none).
+    :func:`core.coupling.solve_gmres` describes, from the answer marched window by window in windows of
+    the case's ``windows`` samples (0: not marched; the caller decides which crossings are long enough).
 
     Returns the loads (B, W, n), the deflection at the response point (B, n) and under the wheels
     (B, W, n), the passes over the whole crossing (B,), the residual after each (B, max_iterations),
@@ -420,7 +420,7 @@ def solve_gmres(initial_loads, under0, rate0, point0, weights, shapes, shape_rat
                 fixed[w * n + k] = under0[c, w, k]
                 fixed[size + w * n + k] = weight * rate0[c, w, k]
         solution[:] = fixed
-        if window > 0 and n > 2 * window:
+        if window > 0:
             # March: each window's coupled answer by GMRES, the states carried from the one before.
             absolute[0], absolute[1] = np.max(np.abs(fixed[:size])), np.max(np.abs(fixed[size:]))
             vehicle_states[:], bridge_states[:], before[:, :], held[:, :] = 0.0, 0.0, 0.0, 0.0

@@ -179,10 +179,9 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march
     the bridge's slowest mode is first marched (a shorter one costs less whole): each window's
     coupled answer by GMRES (to WINDOW_TOLERANCE × ``tol`` of the whole crossing's uncoupled
     deflection), the vehicle's and the bridge's states carried into the next, so the passes per
-    window do not grow with the crossing. The sharpened
-    hold reads one sample ahead, so a window solves a few samples beyond those it keeps. The marched
-    answer is then GMRES's start on the whole crossing, whose first pass measures its residual; the
-    route is "march".
+    window do not grow with the crossing. The sharpened hold reads one sample ahead, so a window
+    solves a few samples beyond those it keeps. The marched answer is then GMRES's start on the whole
+    crossing, whose first pass measures its residual; the route is "march".
     """
     under, under_rate, at_point = grid.bridge_response(grid.initial_loads) if initial is None else initial
     slowest = np.array([crossing.bridge.frequencies.min() for crossing in grid.crossings])
