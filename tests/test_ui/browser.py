@@ -7,6 +7,7 @@ from urllib.parse import urlparse
 from core import simulate
 
 STATE_JS = (Path(__file__).parent / "bokeh_state.js").read_text()
+TAB_SHOWN_JS = (Path(__file__).parent / "tab_shown.js").read_text()
 
 
 def state(page):
@@ -42,6 +43,8 @@ def off_machine(requests):
             and not url.startswith("data:")]  # fmt: skip
 
 
-def open_tab(page, name: str) -> None:
-    """Show the (sidebar or main) tab titled exactly ``name``; a tab's widgets exist once it is shown."""
+def open_tab(page, name: str, timeout=30_000) -> None:
+    """Show the (sidebar or main) tab titled exactly ``name``, and wait until the server has shown it: its
+    widgets exist only then, and a click on a loaded server could otherwise land on content being taken out."""
     page.locator(".bk-tab").filter(has_text=re.compile(f"^{re.escape(name)}$")).click()
+    page.wait_for_function(TAB_SHOWN_JS, arg=name, timeout=timeout)

@@ -106,7 +106,7 @@ def test_vbi_serve_serves_the_dashboard(tmp_path):
 def test_a_parametric_study_runs_in_the_page(served_app, watched_page):
     page = watched_page
     open_app(page, served_app)
-    page.locator(".bk-tab", has_text="Parametric study").click()
+    open_tab(page, "Parametric study")
     run = page.get_by_role("button", name="Run")
     run.wait_for(timeout=20_000)
     before = page.locator("canvas").count()
@@ -178,7 +178,7 @@ def test_a_rough_road_runs_realisations_and_shows_their_distribution(served_app,
     page.locator("select", has=page.locator("option", has_text="measured")).select_option("B")
     wait_until_changed(page, before)
     wait_for_gauge(page, sigma_percent(Case(roughness="B")))
-    page.locator(".bk-tab", has_text="Rough road").click()
+    open_tab(page, "Rough road: realisations")
     run = page.get_by_role("button", name="Run realisations")
     run.wait_for(timeout=20_000)
     canvases = page.locator("canvas").count()
