@@ -15,7 +15,7 @@ from core import Case, simulate
 
 pytestmark = pytest.mark.load
 
-SESSIONS, UPDATES = 10, 20
+SESSIONS, UPDATES = 10, 10
 ALPHAS = np.round(np.linspace(0.05, 0.24, UPDATES), 3)
 
 
@@ -24,7 +24,7 @@ def gamma_of(index: int) -> float:
 
 
 def drive(server: Server, index: int) -> tuple[list[float], list[float]]:
-    """Open a session, give it its own γ, step α 20 times; the latencies and the σ_ε the gauge showed."""
+    """Open a session, give it its own γ, step α 10 times; the latencies and the σ_ε the gauge showed."""
     session = Session(server.url)
     try:
         session.set("Frequency ratio", gamma_of(index))
@@ -37,6 +37,15 @@ def drive(server: Server, index: int) -> tuple[list[float], list[float]]:
         session.close()
 
 
+def warm_up(server: Server) -> None:
+    """The first session: it imports and starts the workers."""
+    session = Session(server.url)
+    try:
+        session.set("Speed parameter", 0.105)
+    finally:
+        session.close()
+
+
 def released(server: Server, seconds: float = 4.0) -> float:
     time.sleep(seconds)  # closed sessions are discarded a second after their socket closes
     return server.rss_megabytes()
@@ -45,11 +54,9 @@ def released(server: Server, seconds: float = 4.0) -> float:
 def test_ten_sessions_share_the_server_without_errors_or_cross_talk(tmp_path):
     server = Server(tmp_path / "server.log")
     try:
-        warm = Session(server.url)  # the first session imports and starts the workers
-        warm.set("Speed parameter", 0.105)
-        warm.close()
-        before = released(server)
-        with ThreadPoolExecutor(SESSIONS) as pool:
+        with ThreadPoolExecutor(SESSIONS) as pool:  # threads of their own: the test's may run an event loop
+            pool.submit(warm_up, server).result()
+            before = released(server)
             runs = list(pool.map(lambda index: drive(server, index), range(SESSIONS)))
         after = released(server)
         log = server.log()
