@@ -6,11 +6,14 @@ import numpy as np
 
 
 def stack(arrays) -> np.ndarray:
-    """``arrays`` stacked on a new leading case axis, a fresh array as ``numpy.stack`` gives; a batch of
-    one (a single solve) without its overhead, which a solve pays a score of times."""
+    """``arrays`` stacked on a new leading case axis, a fresh array as ``numpy.stack`` gives; without its
+    overhead when they are one array (a batch of one, or a study's shared bridge), which a solve pays a
+    score of times."""
     arrays = list(arrays)
-    if len(arrays) == 1:
-        return np.asarray(arrays[0])[None].copy()
+    first = arrays[0]
+    if all(array is first for array in arrays):  # one bridge's or vehicle's array, through a whole study
+        first = np.asarray(first)
+        return np.broadcast_to(first, (len(arrays), *first.shape)).copy()
     return np.stack(arrays)
 
 

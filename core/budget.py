@@ -73,6 +73,17 @@ def cost(crossing, method: str = "iterative", update: str = "auto", time_step: f
     return Cost(samples, modes, wheels, states, samples * per_sample + (_MONOLITHIC if monolithic else 0))
 
 
+def batch_size(crossing, most: int, update: str = "auto", budget: int | None = None) -> int:
+    """How many crossings like ``crossing`` (of its :meth:`~core.crossing.Crossing.batch_key`) fit ``budget``
+    solved together by the iteration's ``update``, at most ``most``. Each holds its iterative arrays; the
+    monolithic fallback of "auto" solves one case at a time beside them, so it is counted once."""
+    budget = MEMORY_BUDGET if budget is None else budget
+    fallback = update == "auto"
+    each = cost(crossing, "iterative", "march" if fallback else update).bytes
+    spare = budget - (cost(crossing, "monolithic").bytes if fallback else 0)
+    return max(1, min(most, spare // max(each, 1)))
+
+
 def check(estimate: Cost, budget: int | None = None) -> Cost:
     """``estimate`` if it fits ``budget`` (bytes; default MEMORY_BUDGET), else ValueError naming the cause
     and the way out."""

@@ -114,35 +114,20 @@ class Crossing:
         """The highest frequency the wheel loads carry (rad/s): the vehicle's fastest mode or the bridge's first."""
         return float(max(self.vehicle.natural_frequencies().max(), self.bridge.frequencies.min()))
 
-    @cached_property
-    def forcing_frequencies(self) -> np.ndarray:
-        """Up to what frequency (rad/s) each mode is forced: the loads' band or the passage over its shape."""
-        return np.maximum(self.load_band, self.speed * self.bridge.shape_measures[1])
-
-    @cached_property
+    @property
     def resolved_modes(self) -> np.ndarray:
         """Which bridge modes' vibration the grid resolves (bool, one per mode); the others respond
-        quasi-statically, and the grid need not follow their free vibration.
-
-        Unresolved, mode n misses the free vibration set off as a load arrives on it
-        (relative size: the arrival's abruptness plus V k_n / ω_n, k_n its wavenumber) and its dynamic
-        amplification ((ω_load / ω_n)²), on its share s_n of the static flexibility under a load.
-        """
-        bridge = self.bridge
-        share, abrupt, passage, slowest = bridge.quasi_static_terms
-        missed = share * (abrupt + self.speed * passage + (self.load_band / bridge.frequencies) ** 2)
-        near_its_forcing = bridge.frequencies <= QUASI_STATIC_ABOVE * self.forcing_frequencies
-        resolved = near_its_forcing | (missed >= QUASI_STATIC_ERROR)
-        resolved[slowest] = True
-        return resolved
+        quasi-statically, and the grid need not follow their free vibration (see :func:`resolution`)."""
+        return self._resolution[0]
 
     @cached_property
-    def _fastest(self) -> float:
-        return float(max(self.bridge.frequencies[self.resolved_modes].max(), self.forcing_frequencies.max()))
+    def _resolution(self) -> tuple[np.ndarray, float]:
+        resolved, fastest = resolution(self.bridge, np.array([self.speed]), np.array([self.load_band]))
+        return resolved[0], float(fastest[0])
 
     def fastest_frequency(self) -> float:
         """The highest frequency resolved on the grid (rad/s): of the vehicle, a vibrating mode, or a mode's forcing."""
-        return self._fastest
+        return self._resolution[1]
 
     def default_time_step(self) -> float:
         """A step that resolves the fastest vibrating mode with POINTS_PER_PERIOD samples, and every
@@ -198,9 +183,46 @@ class Crossing:
 
     def batch_key(self, time_step: float | None = None) -> tuple:
         """Crossings with equal keys share their arrays' shapes and can be solved as one batch."""
-        vehicle = self.vehicle
-        return (self.sample_count(time_step), self.approach_samples(time_step), vehicle.wheels,
-                vehicle.mass.shape[0], self.bridge.modes)  # fmt: skip
+        known = self.__dict__.setdefault("_batch_keys", {})  # asked for by the study, the budget and the grid
+        if time_step not in known:
+            vehicle = self.vehicle
+            known[time_step] = (self.sample_count(time_step), self.approach_samples(time_step), vehicle.wheels,
+                                vehicle.mass.shape[0], self.bridge.modes)  # fmt: skip
+        return known[time_step]
+
+
+def resolution(bridge: ModalBridge, speeds: np.ndarray, load_bands: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which modes of ``bridge`` the grids of crossings at ``speeds`` (m/s) under loads up to ``load_bands``
+    (rad/s) resolve (bool, (B, modes)), and the fastest frequency each grid resolves (rad/s, (B,)).
+
+    Mode n is forced up to the loads' band or the passage over its shape (V k_n, k_n its wavenumber),
+    whichever is higher. Unresolved, it misses the free vibration set off as a load arrives on it (relative
+    size: the arrival's abruptness plus V k_n / ω_n) and its dynamic amplification ((ω_load / ω_n)²), on
+    its share s_n of the static flexibility under a load. It is resolved when it is within
+    QUASI_STATIC_ABOVE of its forcing or would miss QUASI_STATIC_ERROR; the slowest mode always is.
+    """
+    share, abrupt, passage, slowest = bridge.quasi_static_terms
+    speeds, load_bands = speeds[:, None], load_bands[:, None]
+    forcing = np.maximum(load_bands, speeds * bridge.shape_measures[1])
+    missed = share * (abrupt + speeds * passage + (load_bands / bridge.frequencies) ** 2)
+    resolved = (bridge.frequencies <= QUASI_STATIC_ABOVE * forcing) | (missed >= QUASI_STATIC_ERROR)
+    resolved[:, slowest] = True
+    fastest = np.maximum(np.where(resolved, bridge.frequencies, 0.0).max(axis=1), forcing.max(axis=1))
+    return resolved, fastest
+
+
+def resolve_together(crossings) -> None:
+    """Work out the grids of many crossings (a study's) at once, by bridge: each keeps what
+    :meth:`Crossing.batch_key` needs, which it would otherwise work out alone."""
+    by_bridge: dict[int, list[Crossing]] = {}
+    for crossing in crossings:
+        if "_resolution" not in crossing.__dict__:
+            by_bridge.setdefault(id(crossing.bridge), []).append(crossing)
+    for members in by_bridge.values():
+        speeds, bands = (np.array([getattr(c, name) for c in members]) for name in ("speed", "load_band"))
+        resolved, fastest = resolution(members[0].bridge, speeds, bands)
+        for crossing, modes, frequency in zip(members, resolved, fastest.tolist(), strict=True):
+            crossing.__dict__["_resolution"] = (modes, frequency)
 
 
 # Kept for alike bridges and vehicles, as every case of a study has them:
@@ -236,22 +258,48 @@ def _point_shape(crossing: Crossing) -> np.ndarray:
 
 def _per_case(functions, x: np.ndarray) -> np.ndarray:
     """``functions[b](x[b])`` stacked over the cases b, with the mode axis second. Cases whose functions are
-    alike (the same ``key``: one bridge through a sweep) are evaluated in one call, and those that also share
-    their positions (the realisations of a Monte Carlo study) once."""
-    groups: dict = {}
-    for case, function in enumerate(functions):
-        groups.setdefault((getattr(function, "key", id(function)), x[case].tobytes()), []).append(case)
+    alike (the same ``key``: one bridge through a sweep) are evaluated in one call, at their distinct
+    positions only (the realisations of a Monte Carlo study share theirs)."""
     alike: dict = {}
-    for (key, _), members in groups.items():
-        alike.setdefault(key, []).append(members)
+    for case, function in enumerate(functions):
+        alike.setdefault(getattr(function, "key", id(function)), []).append(case)
     values = None
-    for families in alike.values():
-        firsts = [members[0] for members in families]
-        part = np.moveaxis(functions[firsts[0]](x[firsts]), 0, 1)
+    for members in alike.values():
+        rows = x[members].reshape(len(members), -1)
+        first, inverse = _distinct_rows(rows)
+        part = np.moveaxis(functions[members[0]](rows[first].reshape(-1, *x.shape[1:])), 0, 1)
         if values is None:
             values = np.empty((len(functions), *part.shape[1:]))
-        for members, row in zip(families, part, strict=True):
-            values[members] = row
+        values[members] = part[inverse]
+    return values
+
+
+def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the first of each distinct row of ``rows``, and where each row's is among them: by a random
+    projection of each row, confirmed exactly (by the rows' bytes, should two distinct rows project alike)."""
+    projection = rows @ np.random.default_rng(0).standard_normal(rows.shape[1])
+    _, first, inverse = np.unique(projection, return_index=True, return_inverse=True)
+    if np.array_equal(rows[first][inverse], rows):
+        return first, inverse
+    seen: dict[bytes, int] = {}
+    inverse = np.array([seen.setdefault(row.tobytes(), len(seen)) for row in rows])
+    return np.unique(inverse, return_index=True)[1], inverse
+
+
+def _per_profile(profiles, x: np.ndarray, name: str) -> np.ndarray:
+    """Each case's profile's ``name`` ("height" or "slope") at its positions ``x[b]``; equal profiles (every
+    case of a study on a level road or one step) in one call."""
+    alike: dict = {}
+    for case, profile in enumerate(profiles):
+        try:
+            alike.setdefault(profile, []).append(case)
+        except TypeError:  # unhashable: alike only to itself
+            alike.setdefault(id(profile), []).append(case)
+    if len(alike) == 1:
+        return np.asarray(getattr(profiles[0], name)(x), dtype=float)
+    values = np.empty(x.shape)
+    for members in alike.values():
+        values[members] = getattr(profiles[members[0]], name)(x[members])
     return values
 
 
@@ -278,10 +326,8 @@ class Grid:
         # the modes' recursion (core.compiled): the bridge's part of every pass
         self.bridge_recursion = modal_recursion(frequencies, damping, self.dt, self.modal_masses)
         profiles = [c.profile for c in self.crossings]
-        self.elevation = stack([p.height(x) for p, x in zip(profiles, self.positions, strict=True)])
-        self.elevation_rate = speeds[:, None, None] * stack(
-            [p.slope(x) for p, x in zip(profiles, self.positions, strict=True)]
-        )
+        self.elevation = _per_profile(profiles, self.positions, "height")
+        self.elevation_rate = speeds[:, None, None] * _per_profile(profiles, self.positions, "slope")
         self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt)
         self.initial_loads = self._initial_loads()
 

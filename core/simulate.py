@@ -104,8 +104,8 @@ def simulate_crossings(
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
     effects = parse_effects(effects)
     sections = [[SectionEffect(crossing.bridge, effect) for effect in effects] for crossing in crossings]
-    for crossing in crossings:
-        budget.check(budget.cost(crossing, method, update, time_step), memory_budget)
+    for crossing in {crossing.batch_key(time_step): crossing for crossing in crossings}.values():
+        budget.check(budget.cost(crossing, method, update, time_step), memory_budget)  # the key sets the cost
     grid = Grid.of(crossings, time_step)
 
     static_loads = np.broadcast_to(grid.road_loads.static_loads[:, :, None], grid.initial_loads.shape)

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import budget
 from .case import Case
+from .crossing import resolve_together
 from .effects import parse_effects
 from .guideline import THRESHOLD, guideline
 from .parameters import NONDIMENSIONAL, PARAMETERS
@@ -360,11 +361,12 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
     outputs = _empty_outputs(len(cases), effects)
     done = np.zeros(len(cases), dtype=bool)
     crossings = [case.crossing() for case in cases]
+    resolve_together(crossings)
     groups: dict[tuple, list[int]] = {}
     for i, crossing in enumerate(crossings):
         groups.setdefault(crossing.batch_key(), []).append(i)
     for members in groups.values():
-        size = _batch_size(crossings[members[0]])
+        size = _batch_size(crossings[members[0]], update)
         for start in range(0, len(members), size):
             if cancelled is not None and cancelled():
                 return outputs, done
@@ -388,10 +390,9 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
     return outputs, done
 
 
-def _batch_size(crossing) -> int:
+def _batch_size(crossing, update: str = "auto") -> int:
     """Cases solved together: BATCH, or fewer when that many would not fit the memory budget."""
-    each = budget.cost(crossing).bytes
-    return int(np.clip(budget.MEMORY_BUDGET // max(each, 1), 1, BATCH))
+    return budget.batch_size(crossing, BATCH, update)
 
 
 def interaction_map(

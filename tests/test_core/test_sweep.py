@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from core import Case, simulate
+from core.crossing import _distinct_rows, resolve_together
 from core.figures import FIGURES, GAMMA
 from core.sweep import COLUMNS, interaction_map, parse_values, sweep
 from dashboard.cli import main
@@ -40,6 +41,31 @@ def test_every_vehicle_and_bridge_batches_through_the_one_engine(base):
                   else {"alpha": [0.08, 0.1], "gamma": [0.8, 1.2]}, base)  # fmt: skip
     assert table.complete
     _assert_rows_equal_single_solves(table, base, ("alpha", "gamma", *(("seed",) if "seed" in table.columns else ())))
+
+
+def test_a_study_works_out_its_grids_together_as_each_case_would_alone():
+    cases = [Case(modes=20, alpha=alpha, gamma=gamma, vehicle=vehicle) for alpha in (0.01, 0.1, 0.3)
+             for gamma in (0.3, 1.0, 4.0) for vehicle in ("sdof", "five-axle")]  # fmt: skip
+    together = [case.crossing() for case in cases]
+    resolve_together(together)
+    for case, crossing in zip(cases, together, strict=True):
+        alone = case.crossing()
+        assert "_resolution" in crossing.__dict__ and "_resolution" not in alone.__dict__
+        assert np.array_equal(crossing.resolved_modes, alone.resolved_modes)
+        assert crossing.fastest_frequency() == alone.fastest_frequency()
+        assert crossing.batch_key() == alone.batch_key()
+    assert len({crossing.resolved_modes.sum() for crossing in together}) > 1  # the cases differ in what they resolve
+
+
+@pytest.mark.parametrize("nan", [False, True], ids=["projected", "by-bytes"])
+def test_a_batch_finds_the_cases_that_share_their_positions(nan):
+    rng = np.random.default_rng(3)
+    distinct = rng.random((4, 2, 50))
+    if nan:  # a row that is not equal to itself: the exact check fails, and the bytes decide
+        distinct[2, 0, 7] = np.nan
+    labels = np.array([0, 1, 0, 2, 3, 3, 1, 0])
+    first, inverse = _distinct_rows(distinct[labels].reshape(len(labels), -1))
+    assert len(first) == 4 and np.array_equal(labels[first][inverse], labels)
 
 
 def test_the_sweep_has_no_solver_of_its_own():
