@@ -5,6 +5,12 @@ Run:  python benchmarks/bench_engine.py [--cases 100000]
 Prints, for each row of the target table: the measured figure, its target, and where a
 ratio is asked for, the baseline timed in this run. Peak memory is each solve's own peak
 RSS in a fresh process (resource.getrusage), less that process's RSS before the solve.
+
+The issue set its times in seconds on a machine where the baseline took ISSUE_BASELINE (its
+own figures: the Fig. 4 case 3.4 ms iterative at 80x, 5.6 ms monolithic at 49x). These
+machines are shared and their speed varies by 2x or more from hour to hour, so each row of
+seconds also prints the baseline timed beside it (just before and just after) and the
+figure scaled to the issue's machine: seconds x ISSUE_BASELINE / that baseline.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from core import Case, monte_carlo, simulate  # noqa: E402
 from core.sweep import sweep  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+ISSUE_BASELINE = 0.273  # s: 3.4 ms x 80 and 5.6 ms x 49, the issue's Fig. 4 figures
 FIG6 = {"alpha": [0.05, 0.10, 0.15, 0.20], "gamma": np.linspace(0.25, 2.0, 71)}
 
 
@@ -93,23 +100,45 @@ def row(what: str, figure: str, target: str) -> None:
     print(f"  {what:58s} {figure:>30s}   target {target}")
 
 
+def beside(measure, baseline):
+    """``measure()``'s value with the baseline timed just before and just after it (their mean, s)."""
+    before = median_seconds(baseline, repeats=1)
+    value = measure()
+    return value, (before + median_seconds(baseline, repeats=1)) / 2
+
+
+def scaled(seconds: float, baseline: float) -> None:
+    """The line under a row of seconds: the baseline beside it, and the figure at the issue's machine's speed."""
+    print(f"  {'':58s} (baseline beside it {1e3 * baseline:.0f} ms; at the issue's machine's speed "
+          f"{_seconds(seconds * ISSUE_BASELINE / baseline)})")
+
+
+def _seconds(value: float) -> str:
+    return f"{1e3 * value:.2f} ms" if value < 0.1 else f"{value:.3f} s"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=100_000, help="size of the six-parameter study")
     cases = parser.parse_args().cases
 
     fig4 = Case()
-    ivp = median_seconds(lambda: solve_ivp_fig4(fig4), repeats=3)
-    iterative = median_seconds(lambda: simulate(fig4), repeats=101)
-    monolithic = median_seconds(lambda: simulate(fig4, method="monolithic"), repeats=101)
+    baseline = lambda: solve_ivp_fig4(fig4)  # noqa: E731
+    ivp = median_seconds(baseline, repeats=3)
+    iterative, near = beside(lambda: median_seconds(lambda: simulate(fig4), repeats=101), baseline)
     print("Engine benchmark (medians; ratios against baselines timed in this run)\n")
     print(f"  baseline: solve_ivp DOP853 rtol 1e-8, coupled + uncoupled Fig. 4 case: {1e3 * ivp:.1f} ms\n")
-    row("Fig. 4 case, iterative, default tolerance", f"{1e3 * iterative:.2f} ms, {ivp / iterative:.0f}x solve_ivp",
+    row("Fig. 4 case, iterative, default tolerance", f"{1e3 * iterative:.2f} ms, {near / iterative:.0f}x solve_ivp",
         "<= 1 ms; >= 250x")  # fmt: skip
+    scaled(iterative, near)
+    monolithic, near = beside(lambda: median_seconds(lambda: simulate(fig4, method="monolithic"), repeats=101),
+                              baseline)  # fmt: skip
     row("Fig. 4 case, monolithic", f"{1e3 * monolithic:.2f} ms", "<= 2 ms")
+    scaled(monolithic, near)
 
-    fig6 = median_seconds(lambda: sweep(FIG6), repeats=5)
+    fig6, near = beside(lambda: median_seconds(lambda: sweep(FIG6), repeats=7), baseline)
     row("Fig. 6 sweep, 284 cases, in-process sweep()", f"{fig6:.3f} s ({1e3 * fig6 / 284:.2f} ms/case)", "<= 0.1 s")
+    scaled(fig6, near)
 
     three = median_seconds(lambda: simulate(fig4), repeats=21)
     twenty = median_seconds(lambda: simulate(fig4.replace(modes=20)), repeats=21)
@@ -129,22 +158,29 @@ def main() -> None:
           f"{whole / three:.1f}x, {unmarched.iterations} passes)")
 
     for method in ("iterative", "monolithic"):
-        measured = peak_in_fresh_process({"case": dict(vehicle="five-axle", modes=20, alpha=0.01), "method": method})
+        case = {"case": dict(vehicle="five-axle", modes=20, alpha=0.01), "method": method}
+        measured, near = beside(lambda case=case: peak_in_fresh_process(case), baseline)
         row(f"five-axle, 20 modes, alpha = 0.01, {method}",
             f"{measured['seconds']:.2f} s, +{measured['growth_mb']:.0f} MB", "<= 2 s and <= 1 GB")  # fmt: skip
+        scaled(measured["seconds"], near)
 
     rough = Case(vehicle="two-axle", span=60.0, spans=(18, 24, 18), roughness="C")
     monte_carlo(rough, 4)
-    realisations = median_seconds(lambda: monte_carlo(rough, 100), repeats=3)
+    realisations, near = beside(lambda: median_seconds(lambda: monte_carlo(rough, 100), repeats=3), baseline)
     row("100 class-C realisations, two-axle, 18-24-18 m", f"{realisations:.3f} s", "<= 0.5 s")
+    scaled(realisations, near)
 
     grid = six_parameter_grid(cases)
     count = int(np.prod([len(axis) for axis in grid.values()]))
-    start = time.perf_counter()
-    table = sweep(grid)
-    seconds = time.perf_counter() - start
+
+    def timed_sweep():
+        start = time.perf_counter()
+        return sweep(grid), time.perf_counter() - start
+
+    (table, seconds), near = beside(timed_sweep, baseline)
     row(f"{count:,} cases over all six parameters, one process",
         f"{seconds:.1f} s ({1e3 * seconds / count:.2f} ms/case)", "<= 120 s")  # fmt: skip
+    scaled(seconds, near)
     print(f"  {'':58s} ({int(table['converged'].sum()):,} of {count:,} converged)")
 
 

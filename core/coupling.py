@@ -196,10 +196,9 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march
         max(1, min(KRYLOV_VECTORS, max_iterations)), _STALL, windows, WINDOW_TOLERANCE * tol,
     )  # fmt: skip
     solutions = []
-    for case, count in enumerate(passes):
-        residuals = tuple(float(value) for value in history[case, :count])
+    for case, (count, (windows, window_passes)) in enumerate(zip(passes.tolist(), marched.tolist(), strict=True)):
+        residuals = tuple(history[case, :count].tolist())
         converged = residuals[-1] < tol
-        windows, window_passes = (int(value) for value in marched[case])
         story = f"marched through {windows} windows ({window_passes} passes), then " if windows else ""
         if converged:
             message = _converged(count, residuals[-1], tol)
@@ -208,7 +207,7 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march
                        f"its last {KRYLOV_VECTORS} did not halve it)")  # fmt: skip
         else:
             message = _not_converged(count, residuals[-1], tol)
-        solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, int(count),
+        solutions.append(CoupledSolution(loads[case], deflection[case], under_wheels[case], converged, count,
                                          residuals, story + message, "march" if windows else "gmres", windows,
                                          window_passes))  # fmt: skip
     return solutions

@@ -277,6 +277,8 @@ def _per_case(functions, x: np.ndarray) -> np.ndarray:
 def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Indices of the first of each distinct row of ``rows``, and where each row's is among them: by a random
     projection of each row, confirmed exactly (by the rows' bytes, should two distinct rows project alike)."""
+    if len(rows) == 1:  # a single solve
+        return np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp)
     projection = rows @ np.random.default_rng(0).standard_normal(rows.shape[1])
     _, first, inverse = np.unique(projection, return_index=True, return_inverse=True)
     if np.array_equal(rows[first][inverse], rows):

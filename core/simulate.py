@@ -121,9 +121,12 @@ def simulate_crossings(
         loads["coupled"] = np.stack([solution.loads for solution in solutions])
         states["coupled"] = grid.modal_states(loads["coupled"])
     on = slice(grid.entry, None)  # from the entry: the approach only brings the vehicle's motion to it
+    y_static = np.array([crossing.static_deflection for crossing in grid.crossings])[:, None]
+    y_constant_force, y_initial = y_constant_force[:, on] / y_static, y_initial[:, on] / y_static
+    y_coupled = np.stack([solution.deflection[on] for solution in solutions]) / y_static
+    y_under_wheels = np.stack([solution.under_wheels[:, on] for solution in solutions]) / y_static[:, :, None]
     results = []
     for i, (crossing, coupled) in enumerate(zip(grid.crossings, solutions, strict=True)):
-        y_static = crossing.static_deflection
         mine = {name: tuple(part[i] for part in states[name]) for name in states} if effects else {}
         histories = [section.histories(grid.positions[i], {name: loads[name][i] for name in loads}, mine,
                                        crossing.vehicle.static_loads, on) for section in sections[i]]  # fmt: skip
@@ -133,13 +136,13 @@ def simulate_crossings(
             method=method,
             t=grid.t[i, on],
             x=grid.positions[i, 0, on],
-            y_constant_force=y_constant_force[i, on] / y_static,
-            y_initial=y_initial[i, on] / y_static,
-            y_coupled=coupled.deflection[on] / y_static,
-            y_under_wheels=coupled.under_wheels[:, on] / y_static,
+            y_constant_force=y_constant_force[i],
+            y_initial=y_initial[i],
+            y_coupled=y_coupled[i],
+            y_under_wheels=y_under_wheels[i],
             load_initial=grid.initial_loads[i, :, on],
             load_coupled=coupled.loads[:, on],
-            static_deflection=y_static,
+            static_deflection=crossing.static_deflection,
             converged=coupled.converged,
             iterations=coupled.iterations,
             residuals=coupled.residuals,
