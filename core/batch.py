@@ -11,9 +11,13 @@ def stack(arrays) -> np.ndarray:
     score of times."""
     arrays = list(arrays)
     first = arrays[0]
+    if len(arrays) == 1:
+        return np.asarray(first)[None].copy()
     if all(array is first for array in arrays):  # one bridge's or vehicle's array, through a whole study
         first = np.asarray(first)
-        return np.broadcast_to(first, (len(arrays), *first.shape)).copy()
+        stacked = np.empty((len(arrays), *first.shape), dtype=first.dtype)
+        stacked[...] = first
+        return stacked
     return np.stack(arrays)
 
 

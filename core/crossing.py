@@ -260,6 +260,8 @@ def _per_case(functions, x: np.ndarray) -> np.ndarray:
     """``functions[b](x[b])`` stacked over the cases b, with the mode axis second. Cases whose functions are
     alike (the same ``key``: one bridge through a sweep) are evaluated in one call, at their distinct
     positions only (the realisations of a Monte Carlo study share theirs)."""
+    if len(functions) == 1:  # a single solve
+        return np.moveaxis(functions[0](x), 0, 1)
     alike: dict = {}
     for case, function in enumerate(functions):
         alike.setdefault(getattr(function, "key", id(function)), []).append(case)
@@ -277,7 +279,7 @@ def _per_case(functions, x: np.ndarray) -> np.ndarray:
 def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Indices of the first of each distinct row of ``rows``, and where each row's is among them: by a random
     projection of each row, confirmed exactly (by the rows' bytes, should two distinct rows project alike)."""
-    if len(rows) == 1:  # a single solve
+    if len(rows) == 1:
         return np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp)
     projection = rows @ np.random.default_rng(0).standard_normal(rows.shape[1])
     _, first, inverse = np.unique(projection, return_index=True, return_inverse=True)
