@@ -111,6 +111,13 @@ class ModalBridge:
         return peaks, wavenumbers, np.maximum(shapes[:, 0], shapes[:, -1]) / peaks
 
     @functools.cached_property
+    def static_key(self) -> tuple | None:
+        """What the bridge's static response depends on, as primitives (None when its shapes have no ``key``):
+        alike bridges of a study share the static deflection under alike vehicles."""
+        shape_key = getattr(self.shape, "key", None)
+        return None if shape_key is None else (shape_key, self.modal_masses.tobytes(), self.frequencies.tobytes())
+
+    @functools.cached_property
     def quasi_static_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
         """What :attr:`core.crossing.Crossing.resolved_modes` needs of the bridge alone: each mode's share of
         the static flexibility under a load at its peak, φ̂_n² / (M_n ω_n²) normalised; how abruptly a load

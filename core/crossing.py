@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Protocol
@@ -97,10 +98,7 @@ class Crossing:
         Uses the modal model itself, so the quasi-static response tends to exactly 1.
         """
         bridge, vehicle = self.bridge, self.vehicle
-        shape_key = getattr(bridge.shape, "key", None)
-        key = None if shape_key is None else (
-            shape_key, vehicle.axle_offsets.tobytes(), self.response_point, vehicle.static_loads.tobytes(),
-            bridge.modal_masses.tobytes(), bridge.frequencies.tobytes())  # fmt: skip
+        key = None if bridge.static_key is None else (bridge.static_key, vehicle.static_key, self.response_point)
         largest = _STATIC.get(key, lambda: _largest_static(bridge, vehicle, self.response_point))
         if not largest > 0:
             raise ValueError(
@@ -147,7 +145,7 @@ class Crossing:
             time_step = self.default_time_step()
         check_number("time_step", time_step, 0, low_open=True)
         # Allow for rounding, so that the same non-dimensional case gets the same grid on any bridge.
-        intervals = max(int(np.ceil(self.duration / time_step * (1 - 1e-12))), MIN_SAMPLES)
+        intervals = max(math.ceil(self.duration / time_step * (1 - 1e-12)), MIN_SAMPLES)
         if intervals + 1 > MAX_SAMPLES:
             raise ValueError(
                 f"the crossing needs {intervals + 1} time samples (duration {self.duration:.3g} s, "
@@ -159,7 +157,7 @@ class Crossing:
     def approach_samples(self, time_step: float | None = None) -> int:
         """Samples on the approach, before the entry, at the grid's step."""
         step = self.duration / (self.sample_count(time_step) - 1)
-        return int(np.ceil(self.approach / self.speed / step - 1e-9))
+        return math.ceil(self.approach / self.speed / step - 1e-9)
 
     def grid(self, time_step: float | None = None) -> Grid:
         """Sample the crossing on a uniform grid no coarser than ``time_step`` (s): a batch of one.
@@ -269,6 +267,8 @@ def _per_case(functions, x: np.ndarray) -> np.ndarray:
     for members in alike.values():
         rows = x[members].reshape(len(members), -1)
         first, inverse = _distinct_rows(rows)
+        if len(members) == len(functions) and len(first) == len(members):  # one bridge, every case its own positions
+            return np.ascontiguousarray(np.moveaxis(functions[0](x), 0, 1))
         part = np.moveaxis(functions[members[0]](rows[first].reshape(-1, *x.shape[1:])), 0, 1)
         if values is None:
             values = np.empty((len(functions), *part.shape[1:]))
@@ -283,7 +283,7 @@ def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp)
     projection = rows @ np.random.default_rng(0).standard_normal(rows.shape[1])
     _, first, inverse = np.unique(projection, return_index=True, return_inverse=True)
-    if np.array_equal(rows[first][inverse], rows):
+    if len(first) == len(rows) or np.array_equal(rows[first][inverse], rows):  # equal rows project alike
         return first, inverse
     seen: dict[bytes, int] = {}
     inverse = np.array([seen.setdefault(row.tobytes(), len(seen)) for row in rows])
@@ -324,7 +324,9 @@ class Grid:
         self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
         self.shapes = _per_case([b.shape for b in bridges], self.positions)  # (B, M, W, n)
         self.shape_rates = speeds[:, None, None, None] * _per_case([b.slope for b in bridges], self.positions)
-        self.point_shape = stack([_point_shape(c) for c in self.crossings])
+        points = {(id(c.bridge), c.response_point): c for c in self.crossings}
+        at = {key: _point_shape(c) for key, c in points.items()}
+        self.point_shape = stack([at[id(c.bridge), c.response_point] for c in self.crossings])
         self.modal_masses = stack([b.modal_masses for b in bridges])
         frequencies, damping = stack([b.frequencies for b in bridges]), stack([b.damping for b in bridges])
         # the modes' recursion (core.compiled): the bridge's part of every pass

@@ -21,7 +21,7 @@ from functools import cached_property
 import numpy as np
 
 from . import compiled
-from .batch import stack
+from .batch import Memo, stack
 from .convolution import hold_weights
 from .validation import check_number
 
@@ -115,6 +115,11 @@ class LumpedVehicle:
     def weight(self) -> float:
         return float(self.static_loads.sum())
 
+    @cached_property
+    def static_key(self) -> tuple[bytes, bytes]:
+        """What the vehicle's static loads on a bridge depend on: its axles' offsets and static loads."""
+        return self.axle_offsets.tobytes(), self.static_loads.tobytes()
+
     @property
     def wheelbase(self) -> float:
         return float(self.axle_offsets.max())
@@ -181,6 +186,23 @@ class LumpedVehicle:
         return RoadLoads([self], np.array([dt]), batched=False)
 
 
+def _stacked_models(vehicles) -> dict[str, np.ndarray]:
+    """The vehicles' road models (:attr:`LumpedVehicle.road_model`) stacked on a leading case axis."""
+    models = [v.road_model for v in vehicles]
+    stacked = {name: stack([model[name] for model in models])
+               for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads")}  # fmt: skip
+    # Padded with silent poles where the vehicles' counts of filtered poles differ.
+    count = max(len(model["filtered_poles"]) for model in models)
+    for name, axis in (("filtered_poles", 0), ("filtered_left", 1), ("filtered_right", 0)):
+        stacked[name] = stack([_padded(model[name], count, axis) for model in models])
+    return stacked
+
+
+# A study's batches often hold the same vehicles (Fig. 6: the same 71 at each speed); keyed by the
+# vehicles themselves (never modified once built), which the memo holds until it is cleared.
+_STACKED = Memo(8)
+
+
 def _padded(values: np.ndarray, count: int, axis: int) -> np.ndarray:
     """``values`` with zeros appended along ``axis`` up to ``count``."""
     widths = [(0, 0)] * values.ndim
@@ -204,13 +226,8 @@ class RoadLoads:
 
     def __init__(self, vehicles, dt: np.ndarray, batched: bool = True):
         self.batched = batched
-        models = [v.road_model for v in vehicles]
-        for name in ("poles", "left", "right", "feedthrough", "rate_feedthrough", "static_loads"):
-            setattr(self, name, stack([model[name] for model in models]))
-        # Padded with silent poles where the vehicles' counts of filtered poles differ.
-        count = max(len(model["filtered_poles"]) for model in models)
-        for name, axis in (("filtered_poles", 0), ("filtered_left", 1), ("filtered_right", 0)):
-            setattr(self, name, stack([_padded(model[name], count, axis) for model in models]))
+        vehicles = tuple(vehicles)
+        self.__dict__.update(_STACKED.get(vehicles if len(vehicles) > 1 else None, lambda: _stacked_models(vehicles)))
         dt = np.asarray(dt, dtype=float)[:, None]
         poles = self.filtered_poles
         self.recursion = np.stack([np.exp(poles * dt), *hold_weights(poles, dt)], axis=1)  # (B, 3, filtered poles)
