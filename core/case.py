@@ -215,10 +215,9 @@ class Case:
         """A copy with some fields changed (validated again)."""
         if self.modes_table is None and changes.keys() <= _ALONE:  # a study's step: check only what changed
             copy = object.__new__(Case)
-            for name in _FIELDS:
-                object.__setattr__(copy, name, self.__dict__[name])
-            for name, value in changes.items():
-                object.__setattr__(copy, name, PARAMETERS[name].check(value))
+            own = self.__dict__  # frozen: a copy's fields are written to its __dict__ directly
+            copy.__dict__.update({name: own[name] for name in _FIELDS})
+            copy.__dict__.update({name: PARAMETERS[name].check(value) for name, value in changes.items()})
             return copy
         values = {f.name: getattr(self, f.name) for f in fields(self)}
         unknown = set(changes) - set(values)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from . import budget
@@ -10,7 +12,7 @@ from .coupling import UPDATES, couple, solve_monolithic
 from .crossing import Crossing, Grid
 from .effects import SectionEffect, parse_effects
 from .guideline import guideline
-from .results import Result
+from .results import Result, error_measures
 from .validation import check_choice, check_integer, check_number
 
 METHODS = ("iterative", "monolithic")
@@ -98,6 +100,23 @@ def simulate_crossings(
     Each crossing is checked against ``memory_budget`` alone; the caller sizes the batch.
     Parameters are as for :func:`simulate`.
     """
+    return solve_crossings(crossings, method, tol, max_iterations=max_iterations, update=update,
+                           time_step=time_step, memory_budget=memory_budget, effects=effects).results()  # fmt: skip
+
+
+def solve_crossings(
+    crossings,
+    method: str = "iterative",
+    tol: float = DEFAULT_TOL,
+    *,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
+    update: str = "auto",
+    time_step: float | None = None,
+    memory_budget: int | None = None,
+    effects=(),
+) -> SolvedBatch:
+    """:func:`simulate_crossings`, its answers still held as the batch's arrays (a study reads its measures
+    from them, without a Result per case)."""
     check_choice("method", method, METHODS)
     check_choice("update", update, UPDATES)
     tol = check_number("tol", tol, 0, 1, low_open=True, high_open=True)
@@ -122,36 +141,80 @@ def simulate_crossings(
         states["coupled"] = grid.modal_states(loads["coupled"])
     on = slice(grid.entry, None)  # from the entry: the approach only brings the vehicle's motion to it
     y_static = np.array([crossing.static_deflection for crossing in grid.crossings])[:, None]
-    y_constant_force, y_initial = y_constant_force[:, on] / y_static, y_initial[:, on] / y_static
-    y_coupled = np.stack([solution.deflection[on] for solution in solutions]) / y_static
-    y_under_wheels = np.stack([solution.under_wheels[:, on] for solution in solutions]) / y_static[:, :, None]
-    results = []
-    for i, (crossing, coupled) in enumerate(zip(grid.crossings, solutions, strict=True)):
-        mine = {name: tuple(part[i] for part in states[name]) for name in states} if effects else {}
-        histories = [section.histories(grid.positions[i], {name: loads[name][i] for name in loads}, mine,
-                                       crossing.vehicle.static_loads, on) for section in sections[i]]  # fmt: skip
-        results.append(Result(
-            crossing=crossing,
-            case=None,
-            method=method,
-            t=grid.t[i, on],
-            x=grid.positions[i, 0, on],
-            y_constant_force=y_constant_force[i],
-            y_initial=y_initial[i],
-            y_coupled=y_coupled[i],
-            y_under_wheels=y_under_wheels[i],
-            load_initial=grid.initial_loads[i, :, on],
-            load_coupled=coupled.loads[:, on],
-            static_deflection=crossing.static_deflection,
-            converged=coupled.converged,
-            iterations=coupled.iterations,
-            residuals=coupled.residuals,
-            message=coupled.message,
-            tol=tol if method == "iterative" else None,
-            guideline=None,
-            route=coupled.route,
-            effects=tuple(histories),
-            windows=coupled.windows,
-            window_passes=coupled.window_passes,
-        ))  # fmt: skip
-    return results
+    return SolvedBatch(
+        grid=grid,
+        method=method,
+        tol=tol,
+        sections=sections,
+        solutions=solutions,
+        states=states,
+        loads=loads,
+        on=on,
+        y_constant_force=y_constant_force[:, on] / y_static,
+        y_initial=y_initial[:, on] / y_static,
+        y_coupled=np.stack([solution.deflection[on] for solution in solutions]) / y_static,
+        y_under_wheels=np.stack([solution.under_wheels[:, on] for solution in solutions]) / y_static[:, :, None],
+    )  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class SolvedBatch:
+    """Crossings solved together: deflections over y_st from the entry on, with the case axis first,
+    and what :meth:`results` needs to make each case's :class:`Result`."""
+
+    grid: Grid
+    method: str
+    tol: float
+    sections: list  # each case's SectionEffect of each effect asked for
+    solutions: list
+    states: dict
+    loads: dict
+    on: slice
+    y_constant_force: np.ndarray
+    y_initial: np.ndarray
+    y_coupled: np.ndarray
+    y_under_wheels: np.ndarray
+
+    @property
+    def t(self) -> np.ndarray:
+        """Times from the entry (B, n)."""
+        return self.grid.t[:, self.on]
+
+    def error_measures(self) -> tuple[np.ndarray, np.ndarray]:
+        """max|ε| and σ_ε of each case (see :func:`core.results.error_measures`)."""
+        return error_measures(self.t, self.y_coupled - self.y_initial)
+
+    def results(self) -> list[Result]:
+        """Each case's :class:`Result` (``case`` and ``guideline`` unset), its arrays views of the batch's."""
+        grid, on, states, loads = self.grid, self.on, self.states, self.loads
+        results = []
+        for i, (crossing, coupled) in enumerate(zip(grid.crossings, self.solutions, strict=True)):
+            sections = self.sections[i]
+            mine = {name: tuple(part[i] for part in states[name]) for name in states} if sections else {}
+            histories = [section.histories(grid.positions[i], {name: loads[name][i] for name in loads}, mine,
+                                           crossing.vehicle.static_loads, on) for section in sections]  # fmt: skip
+            results.append(Result(
+                crossing=crossing,
+                case=None,
+                method=self.method,
+                t=grid.t[i, on],
+                x=grid.positions[i, 0, on],
+                y_constant_force=self.y_constant_force[i],
+                y_initial=self.y_initial[i],
+                y_coupled=self.y_coupled[i],
+                y_under_wheels=self.y_under_wheels[i],
+                load_initial=grid.initial_loads[i, :, on],
+                load_coupled=coupled.loads[:, on],
+                static_deflection=crossing.static_deflection,
+                converged=coupled.converged,
+                iterations=coupled.iterations,
+                residuals=coupled.residuals,
+                message=coupled.message,
+                tol=self.tol if self.method == "iterative" else None,
+                guideline=None,
+                route=coupled.route,
+                effects=tuple(histories),
+                windows=coupled.windows,
+                window_passes=coupled.window_passes,
+            ))  # fmt: skip
+        return results

@@ -3,8 +3,8 @@
 A sweep is the cartesian product of values of the six non-dimensional
 parameters (α, γ, κ, ζ_v, ζ_b, h_s). Cases whose crossings share their arrays'
 shapes (:meth:`core.crossing.Crossing.batch_key`) are solved together by the one
-engine, :func:`core.simulate.simulate_crossings`, every array carrying a leading
-case axis: one FFT, one kernel and one update serve the whole batch. A single
+engine, :func:`core.simulate.solve_crossings`, every array carrying a leading
+case axis: each pass of the compiled recursions serves the whole batch. A single
 solve is a batch of one, so a sweep's row equals :func:`core.simulate` of its case.
 """
 
@@ -23,8 +23,7 @@ from .crossing import resolve_together
 from .effects import parse_effects
 from .guideline import THRESHOLD, guideline
 from .parameters import NONDIMENSIONAL, PARAMETERS
-from .results import error_measures
-from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, simulate_crossings
+from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, solve_crossings
 from .validation import check_integer, check_number
 
 COLUMNS = (*NONDIMENSIONAL, "std_error", "max_error", "converged", "iterations", "window_passes")
@@ -371,14 +370,14 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
             if cancelled is not None and cancelled():
                 return outputs, done
             chunk = np.array(members[start : start + size])
-            results = simulate_crossings([crossings[i] for i in chunk], tol=tol, max_iterations=max_iterations,
-                                         update=update, effects=effects)  # fmt: skip
-            t = np.stack([result.t for result in results])
-            largest, sigma = error_measures(t, np.stack([result.error for result in results]))
+            solved = solve_crossings([crossings[i] for i in chunk], tol=tol, max_iterations=max_iterations,
+                                     update=update, effects=effects)  # fmt: skip
+            largest, sigma = solved.error_measures()
             outputs["std_error"][chunk], outputs["max_error"][chunk] = sigma, largest
-            outputs["converged"][chunk] = [result.converged for result in results]
-            outputs["iterations"][chunk] = [result.iterations for result in results]
-            outputs["window_passes"][chunk] = [result.window_passes for result in results]
+            outputs["converged"][chunk] = [solution.converged for solution in solved.solutions]
+            outputs["iterations"][chunk] = [solution.iterations for solution in solved.solutions]
+            outputs["window_passes"][chunk] = [solution.window_passes for solution in solved.solutions]
+            results = solved.results() if effects else []
             for k, effect in enumerate(effects):
                 daf, peak = effect_columns(effect)
                 dafs = [result.effects[k].daf() for result in results]
