@@ -9,10 +9,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from core import Case
-from core.budget import MEMORY_BUDGET, cost
+from core.budget import MEMORY_BUDGET, batch_size, cost
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -52,3 +53,33 @@ def test_a_case_near_the_budget_is_solved_within_it(inputs, method, update, iter
     measured = json.loads(done.stdout)
     assert measured["grown"] < budget
     assert measured["grown"] < 1.25 * estimate.bytes  # the estimate is a fair guide, not a loose bound
+
+
+SWEEP_CHILD = """
+import json, resource, sys
+from core import Case, simulate
+from core.sweep import sweep
+base, gammas = Case(**json.loads(sys.argv[1])), json.loads(sys.argv[2])
+sweep({"gamma": gammas[:2]}, Case())  # the libraries loaded: this is the baseline
+with open("/proc/self/status") as status:
+    size = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmSize:"))
+resource.setrlimit(resource.RLIMIT_AS, (size + int(sys.argv[3]), resource.RLIM_INFINITY))
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+table = sweep({"gamma": gammas}, base)
+grown = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024
+print(json.dumps({"grown": grown, "complete": table.complete}))
+"""
+
+
+def test_a_sweeps_batch_of_heavy_cases_fits_the_budget():
+    base, gammas = {"modes": 20, "alpha": 0.002}, np.linspace(0.3, 0.9, 13).tolist()
+    crossings = [Case(**base, gamma=gamma).crossing() for gamma in gammas]
+    assert len({crossing.batch_key() for crossing in crossings}) == 1  # one batch ...
+    each, fallback = cost(crossings[0], "iterative", "march").bytes, cost(crossings[0], "monolithic").bytes
+    assert batch_size(crossings[0], 96) == len(gammas)  # ... of them all, sized to fit
+    assert 0.75 * MEMORY_BUDGET < len(gammas) * each + fallback <= MEMORY_BUDGET
+    done = subprocess.run([sys.executable, "-c", SWEEP_CHILD, json.dumps(base), json.dumps(gammas), str(MEMORY_BUDGET)],
+                          capture_output=True, text=True, cwd=ROOT, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    measured = json.loads(done.stdout)
+    assert measured["complete"] and measured["grown"] < MEMORY_BUDGET
