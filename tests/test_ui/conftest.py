@@ -75,6 +75,8 @@ def served_app(tmp_path_factory):
         time.sleep(0.25)
     url = ServedApp(f"http://127.0.0.1:{port}/app")
     url.log_path = log_path
+    with urllib.request.urlopen(url, timeout=60) as reply:  # a first session: it starts the worker processes
+        reply.read()
     yield url
     server.terminate()
     try:

@@ -39,7 +39,7 @@ def covers(shown, data) -> bool:
 
 def test_the_axes_follow_a_large_step_and_a_longer_crossing(served_app, watched_page):
     page = watched_page
-    open_app(page, served_app)
+    open_app(page, served_app, showing=Case())
     first = ranges(page, "vbi-deflection")
     type_into(page, "bump", "10")
     wait_for_gauge(page, sigma_percent(Case(bump=10.0)))
@@ -59,7 +59,7 @@ def test_the_axes_follow_a_large_step_and_a_longer_crossing(served_app, watched_
 
 def test_a_preset_applies_again_after_a_change_by_hand(served_app, watched_page):
     page = watched_page
-    open_app(page, served_app)
+    open_app(page, served_app, showing=Case())
     picker = page.locator("select").first
     picker.select_option(label="Fig. 5: α = 0.2, smooth")
     wait_for_gauge(page, sigma_percent(Case(alpha=0.2)))
@@ -74,7 +74,7 @@ def test_a_preset_applies_again_after_a_change_by_hand(served_app, watched_page)
 
 def test_an_entry_sets_the_value_with_the_steps_digits(served_app, watched_page):
     page = watched_page
-    open_app(page, served_app)
+    open_app(page, served_app, showing=Case())
     assert entry(page, "alpha").input_value() == "0.100"
     type_into(page, "alpha", "0.095")
     wait_for_gauge(page, sigma_percent(Case(alpha=0.095)))
@@ -84,7 +84,7 @@ def test_an_entry_sets_the_value_with_the_steps_digits(served_app, watched_page)
 
 def test_a_dragged_slider_redraws_before_it_is_released(served_app, watched_page):
     page = watched_page
-    open_app(page, served_app)
+    open_app(page, served_app, showing=Case())
     handle = page.locator(".noUi-handle").first  # speed parameter α
     box = handle.bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
