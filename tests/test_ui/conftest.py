@@ -1,6 +1,7 @@
 """Real-browser fixtures: Debian's Chromium driven by Playwright, and the served app."""
 
 import os
+import re
 import socket
 import subprocess
 import time
@@ -50,6 +51,16 @@ class ServedApp(str):
 
     def log(self) -> str:
         return self.log_path.read_text()
+
+    def mark(self) -> int:
+        """Where the log ends now: :meth:`tracebacks` from here are those of what follows."""
+        return len(self.log())
+
+    def tracebacks(self, since: int = 0) -> list[str]:
+        """The log's entries after ``since`` that hold a traceback, less Tornado's report that a page had
+        closed while the server still wrote to it (a visitor leaving mid-update is no error of the app)."""
+        entries = re.split(r"\n(?=\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)", self.log()[since:])
+        return [entry for entry in entries if "Traceback" in entry and "WebSocketClosedError" not in entry]
 
 
 @pytest.fixture(scope="session")

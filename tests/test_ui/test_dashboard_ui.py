@@ -46,7 +46,7 @@ def test_moving_a_slider_changes_the_plot_and_the_gauge(served_app, watched_page
 
 
 def test_returning_to_a_solved_case_redraws_it_from_the_cache(served_app, watched_page):
-    page = watched_page
+    page, mark = watched_page, served_app.mark()
     open_app(page, served_app)
     handle = page.locator(".noUi-handle").first  # speed parameter α
     handle.focus()
@@ -55,7 +55,7 @@ def test_returning_to_a_solved_case_redraws_it_from_the_cache(served_app, watche
     handle.press("ArrowLeft")  # back to the default case, solved when the page opened: a cache hit
     wait_for_gauge(page, sigma_percent(Case()))
     assert page.console_errors == []
-    assert "Traceback" not in served_app.log(), served_app.log()[-3000:]
+    assert served_app.tracebacks(since=mark) == []
 
 
 def test_a_preset_applies(served_app, watched_page):

@@ -15,7 +15,7 @@ def daf_text(page) -> str:
 
 
 def test_effects_show_dafs_beside_the_gauge_and_follow_a_click_on_the_bridge(served_app, watched_page):
-    page = watched_page
+    page, mark = watched_page, served_app.mark()
     open_app(page, served_app)
     card = page.locator(".vbi-effects-card")
     card.scroll_into_view_if_needed()
@@ -46,4 +46,4 @@ def test_effects_show_dafs_beside_the_gauge_and_follow_a_click_on_the_bridge(ser
     expect(codes).to_be_visible()
     card.screenshot(path="/tmp/shots/effects.png")
     assert page.console_errors == []
-    assert "Traceback" not in served_app.log(), served_app.log()[-3000:]
+    assert served_app.tracebacks(since=mark) == []
