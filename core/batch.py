@@ -22,8 +22,9 @@ def stack(arrays) -> np.ndarray:
 
 
 class Memo:
-    """What alike cases of a study compute alike, kept by a key of primitives and forgotten all at once
-    when ``size`` keys are held: a study repeats a few keys, and a server must not grow without bound."""
+    """What alike cases of a study compute alike, kept by a hashable key (primitives, or objects never
+    modified once built, which it then holds) and forgotten all at once when ``size`` keys are held: a
+    study repeats a few keys, and a server must not grow without bound."""
 
     def __init__(self, size: int):
         self.size, self._values = size, {}
