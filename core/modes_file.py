@@ -26,10 +26,7 @@ M_n = ∫ m φ_n² dx.
 
 from __future__ import annotations
 
-import csv
 import hashlib
-import io
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,12 +34,15 @@ from pathlib import Path
 import numpy as np
 
 from .bridge import ModalBridge
-from .files import is_number, read_text
-from .validation import check_number
+from .files import FileError, csv_rows, is_number, parse_keyed, read_text
+from .validation import check_number, known_keys, suggestion
 
 MAX_BYTES = 5_000_000
 MAX_MODES = 20
 MAX_STATIONS = 20_000
+JSON_KEYS = ("name", "span_m", "x_m", "modes", "response_point_m")
+MODE_KEYS = ("frequency_hz", "damping", "modal_mass_kg", "shape")
+CSV_KEYS = ("span_m", "frequency_hz", "damping", "modal_mass_kg", "response_point_m")
 
 
 @dataclass(frozen=True)
@@ -152,26 +152,29 @@ def table_from_bridge(bridge: ModalBridge, stations: int = 201, name: str | None
 def read_modes(source: str | Path | bytes, name: str | None = None) -> ModeTable:
     """Read a CSV or JSON modes file (a path or the file's bytes); raise ValueError naming what is wrong."""
     label = name or ("uploaded file" if isinstance(source, bytes) else Path(source).name)
-    text = read_text(source, "modes file", MAX_BYTES)
+    text = read_text(source, "modes file", MAX_BYTES, label)
     if text.lstrip().startswith("{"):
         return _from_json(text, label)
     return _from_csv(text, label)
 
 
 def _from_json(text: str, label: str) -> ModeTable:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise ValueError(f"modes file is not valid JSON: {error.msg} at line {error.lineno}") from None
-    if not isinstance(data, dict) or "modes" not in data or "x_m" not in data:
-        raise ValueError('modes JSON needs an object with "x_m" and "modes" (see the docs for the format)')
+    data = parse_keyed(text, label)
+    if "modes" not in data or "x_m" not in data:
+        raise FileError(f'{label}: a modes JSON needs an object with "x_m" and "modes" (see the docs for the format)')
+    known_keys(label, "", data, JSON_KEYS)
     modes = data["modes"]
     if not isinstance(modes, list) or not modes:
-        raise ValueError('"modes" must be a non-empty list of {"frequency_hz", "modal_mass_kg", "shape"}')
+        raise FileError(f'{label}: "modes" must be a non-empty list of {{"frequency_hz", "modal_mass_kg", "shape"}}')
+    if len(modes) > MAX_MODES:
+        raise FileError(f"{label} gives {len(modes)} modes; at most {MAX_MODES} are accepted")
     for n, mode in enumerate(modes, start=1):
-        missing = {"frequency_hz", "modal_mass_kg", "shape"} - set(mode if isinstance(mode, dict) else ())
+        if not isinstance(mode, dict):
+            raise FileError(f"{label}: mode {n} must be an object of keys")
+        missing = {"frequency_hz", "modal_mass_kg", "shape"} - set(mode)
         if missing:
-            raise ValueError(f"mode {n} lacks {', '.join(sorted(missing))}")
+            raise FileError(f"{label}: mode {n} lacks {', '.join(sorted(missing))}")
+        known_keys(label, f"modes[{n - 1}].", mode, MODE_KEYS)
     x = _numbers("x_m", data["x_m"])
     has_damping = all("damping" in mode for mode in modes)
     return ModeTable(
@@ -192,12 +195,16 @@ def _from_csv(text: str, label: str) -> ModeTable:
     meta: dict[str, tuple[float, ...]] = {}
     rows = []
     header_seen = False
-    for line, row in enumerate(csv.reader(io.StringIO(text)), start=1):
-        cells = [cell.strip() for cell in row]
+    for line, cells in csv_rows(text, label, MAX_MODES + 1, MAX_STATIONS + 2 * len(CSV_KEYS)):
         if not any(cells):
             continue
         if cells[0].startswith("#"):
             key = cells[0].lstrip("#").strip()
+            if key not in CSV_KEYS:
+                raise FileError(f"{label} line {line}: unknown row '# {key[:40]}'{suggestion(key, CSV_KEYS)}; "
+                                f"expected one of {', '.join(CSV_KEYS)}")  # fmt: skip
+            if key in meta:
+                raise FileError(f"{label} line {line}: '# {key}' is given twice")
             meta[key] = tuple(_number(f"{key} (line {line})", cell) for cell in cells[1:] if cell)
         elif not header_seen:
             header_seen = True
@@ -206,15 +213,16 @@ def _from_csv(text: str, label: str) -> ModeTable:
         else:
             rows.append((line, cells))
     if "frequency_hz" not in meta or "modal_mass_kg" not in meta:
-        raise ValueError("modes CSV needs '# frequency_hz, ...' and '# modal_mass_kg, ...' rows before the table")
+        raise FileError(f"{label}: a modes CSV needs '# frequency_hz, ...' and '# modal_mass_kg, ...' rows before "
+                        "the table")  # fmt: skip
     modes = len(meta["frequency_hz"])
     columns = []
     for line, cells in rows:
         if len(cells) != modes + 1:
-            raise ValueError(f"modes CSV line {line}: expected x and {modes} shape values; got {len(cells)} cells")
+            raise FileError(f"{label} line {line}: expected x and {modes} shape values; got {len(cells)} cells")
         columns.append(tuple(_number(f"line {line}", cell) for cell in cells))
     if len(columns) < 2:
-        raise ValueError(f"modes CSV has {len(columns)} stations; at least 2 are needed")
+        raise FileError(f"{label} has {len(columns)} stations; at least 2 are needed")
     table = np.array(columns)
     span = meta.get("span_m", (table[-1, 0],))
     return ModeTable(
@@ -230,10 +238,12 @@ def _from_csv(text: str, label: str) -> ModeTable:
 
 
 def _number(label: str, value) -> float:
+    if isinstance(value, bool):
+        raise ValueError(f"{label} = {value!r} is not a number")
     try:
         number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{label} = {value!r} is not a number") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{label} = {str(value)[:40]!r} is not a number") from None
     if not math.isfinite(number):
         raise ValueError(f"{label} = {value!r} is not finite")
     return number
@@ -242,4 +252,6 @@ def _number(label: str, value) -> float:
 def _numbers(label: str, values) -> tuple[float, ...]:
     if not isinstance(values, list):
         raise ValueError(f"{label} must be a list of numbers")
+    if len(values) > MAX_STATIONS:
+        raise ValueError(f"{label} has {len(values)} values; at most {MAX_STATIONS} are accepted")
     return tuple(_number(f"{label}[{i}]", v) for i, v in enumerate(values))

@@ -113,7 +113,7 @@ PARAMETERS = _table(
     Parameter("span", "L", "span", "m", 1.0, 2000.0, option="--span"),
     Parameter("mass_per_length", "m", "mass per length", "kg/m", 10.0, 1.0e6, option="--mass-per-length"),
     Parameter("omega_1", "ω₁", "first natural frequency", "rad/s", 0.01, 1000.0, option="--bridge-frequency"),
-    Parameter("gravity", "g", "gravity", "m/s²", 0.0, 100.0, low_open=True),
+    Parameter("gravity", "g", "gravity", "m/s²", 1.0, 25.0),  # the Moon's 1.6 to Jupiter's 24.8
     # Physical inputs of Case.from_physical.
     Parameter("bridge_frequency", "f₁", "first natural frequency", "Hz", 0.01, 150.0, option="--bridge-frequency"),
     Parameter("vehicle_mass", "m_v", "vehicle mass", "kg", 1.0, 1.0e7),

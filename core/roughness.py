@@ -20,15 +20,13 @@ profile starts at height 0 on the bridge, or at the entry step when there is one
 
 from __future__ import annotations
 
-import csv
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from scipy import fft as sp_fft
 
-from .files import is_number, read_text
+from .files import FileError, csv_rows, is_number, read_text
 from .profile import Sampled, Stepped
 from .validation import check_choice, check_integer, check_number
 
@@ -125,7 +123,8 @@ def rough_profile(
     return Stepped(Sampled(x - approach, heights), step)
 
 
-MAX_CSV_BYTES = 20_000_000
+MAX_CSV_BYTES = 5_000_000
+MAX_PROFILE_ROWS = 200_000  # 10 km at 5 cm
 
 
 @dataclass(frozen=True)
@@ -157,20 +156,20 @@ def read_profile_table(source: str | Path | bytes, name: str | None = None) -> P
     and increase strictly; at least two rows.
     """
     label = name or ("measured profile" if isinstance(source, bytes) else Path(source).name)
-    text = read_text(source, "profile CSV", MAX_CSV_BYTES)
-    rows = [row for row in csv.reader(io.StringIO(text)) if row and any(cell.strip() for cell in row)]
-    if rows and not is_number(rows[0][0]):
+    text = read_text(source, "profile CSV", MAX_CSV_BYTES, label)
+    rows = csv_rows(text, label, 2, MAX_PROFILE_ROWS + 1)
+    if rows and not is_number(rows[0][1][0]):
         rows = rows[1:]
     values = []
-    for line, row in enumerate(rows, start=1):
-        if len(row) < 2:
-            raise ValueError(f"profile CSV row {line}: expected two columns x, height; got {row!r}")
+    for line, row in rows:
+        if len(row) != 2:
+            raise FileError(f"{label} line {line}: expected two columns x, height; got {len(row)}")
         try:
             values.append((float(row[0]), float(row[1])))
         except ValueError:
-            raise ValueError(f"profile CSV row {line}: {row[:2]!r} are not numbers") from None
+            raise FileError(f"{label} line {line}: {row[0][:30]!r}, {row[1][:30]!r} are not numbers") from None
     if len(values) < 2:
-        raise ValueError(f"profile CSV has {len(values)} data rows; at least 2 are needed")
+        raise FileError(f"{label} has {len(values)} data rows; at least 2 are needed")
     x, heights = np.array(values).T
     return ProfileTable(tuple(map(float, x)), tuple(map(float, heights)), label[:120])
 

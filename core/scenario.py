@@ -22,11 +22,12 @@ A scenario round-trips through JSON and TOML with the same keys::
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 
 from .files import read_keyed
+from .parameters import PARAMETERS
+from .validation import check_number, known_keys
 from .modes_file import ModeTable, read_modes
 from .roughness import ProfileTable
 from .vehicle_file import VehicleSpec, spec_from_dict
@@ -140,52 +141,109 @@ class Scenario:
         return _toml(self.to_dict())
 
 
+TOP_KEYS = ("bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m")
+BRIDGE_KEYS = ("span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz", "damping", "modes",
+               "modes_file")  # fmt: skip
+VEHICLE_KEYS = ("model", "mass_kg", "bounce_frequency_hz", "bounce_damping", "file")
+ROAD_KEYS = ("step_height_m", "roughness", "seed", "tyre_patch_m", "approach_m", "profile")
+PROFILE_KEYS = ("x_m", "height_m", "name")
+MAX_PROFILE_POINTS = 200_000
+
+
 def scenario_from_dict(data, label: str = "scenario") -> Scenario:
-    """A :class:`Scenario` from its keys; a missing or unknown key is one ValueError naming it."""
+    """A :class:`Scenario` from its keys; a missing, unknown or mistyped key is one ValueError naming it.
+
+    Numbers must be numbers (not text, lists or booleans), and counts whole numbers: ``"modes": 3.9`` is
+    refused, not truncated to 3. Ranges are checked where the case is built (:meth:`Scenario.case`).
+    """
     if not isinstance(data, dict):
         raise ValueError(f"{label}: expected an object with bridge, vehicle, road and speed_m_per_s")
-    _known(label, "", data, {"bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m"})
+    known_keys(label, "", data, TOP_KEYS)
     bridge, vehicle, road = (_section(label, data, name) for name in ("bridge", "vehicle", "road"))
-    _known(label, "bridge.", bridge, {"span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz",
-                                      "damping", "modes", "modes_file"})  # fmt: skip
-    _known(label, "vehicle.", vehicle, {"model", "mass_kg", "bounce_frequency_hz", "bounce_damping", "file"})
-    _known(label, "road.", road, {"step_height_m", "roughness", "seed", "tyre_patch_m", "approach_m", "profile"})
+    known_keys(label, "bridge.", bridge, BRIDGE_KEYS)
+    known_keys(label, "vehicle.", vehicle, VEHICLE_KEYS)
+    known_keys(label, "road.", road, ROAD_KEYS)
     modes_table = None
     if "modes_file" in bridge:
+        if not isinstance(bridge["modes_file"], dict):
+            raise ValueError(f"{label}: bridge.modes_file must be a modes JSON object")
         modes_table = read_modes(json.dumps(bridge["modes_file"]).encode(), name=f"{label}: bridge.modes_file")
-    vehicle_file = spec_from_dict(vehicle["file"], f"{label}: vehicle.file") if "file" in vehicle else None
-    profile = None
-    if "profile" in road:
-        given = road["profile"]
-        if not isinstance(given, dict) or {"x_m", "height_m"} - set(given):
-            raise ValueError(f"{label}: road.profile needs x_m and height_m")
-        profile = ProfileTable(tuple(map(float, given["x_m"])), tuple(map(float, given["height_m"])),
-                               str(given.get("name", "measured profile")))  # fmt: skip
+    vehicle_file = None
+    if "file" in vehicle:
+        vehicle_file = spec_from_dict(vehicle["file"], f"{label}: vehicle.file")
+    model = _text(label, "vehicle.model", vehicle, "model", "file" if vehicle_file else "sdof")
     return Scenario(
-        span_m=_required(label, "bridge.span_m", bridge, "span_m"),
-        spans_m=tuple(float(length) for length in bridge.get("spans_m", ())),
-        mass_per_length_kg_per_m=_required(label, "bridge.mass_per_length_kg_per_m", bridge,
-                                           "mass_per_length_kg_per_m"),
-        first_frequency_hz=_required(label, "bridge.first_frequency_hz", bridge, "first_frequency_hz"),
-        bridge_damping=_required(label, "bridge.damping", bridge, "damping"),
-        modes=int(bridge.get("modes", 3)),
+        span_m=_number(label, "bridge.", bridge, "span_m"),
+        spans_m=_numbers(label, "bridge.spans_m", bridge.get("spans_m", []), 10),
+        mass_per_length_kg_per_m=_number(label, "bridge.", bridge, "mass_per_length_kg_per_m"),
+        first_frequency_hz=_number(label, "bridge.", bridge, "first_frequency_hz"),
+        bridge_damping=_number(label, "bridge.", bridge, "damping"),
+        modes=_integer(label, "bridge.", bridge, "modes", 3, PARAMETERS["modes"]),
         modes_table=modes_table,
-        vehicle=str(vehicle.get("model", "file" if vehicle_file else "sdof")),
+        vehicle=model,
         vehicle_file=vehicle_file,
-        vehicle_mass_kg=_required(label, "vehicle.mass_kg", vehicle, "mass_kg"),
-        vehicle_frequency_hz=_required(label, "vehicle.bounce_frequency_hz", vehicle, "bounce_frequency_hz"),
-        vehicle_damping=_required(label, "vehicle.bounce_damping", vehicle, "bounce_damping"),
-        speed_m_per_s=_required(label, "speed_m_per_s", data, "speed_m_per_s"),
-        step_height_m=float(road.get("step_height_m", 0.0)),
-        roughness=str(road.get("roughness", "none")),
-        seed=int(road.get("seed", 0)),
-        tyre_patch_m=float(road.get("tyre_patch_m", 0.0)),
-        approach_m=float(road.get("approach_m", 0.0)),
-        measured_profile=profile,
-        gravity_m_per_s2=float(data.get("gravity_m_per_s2", 9.81)),
-        response_point_m=(_required(label, "response_point_m", data, "response_point_m")
-                          if "response_point_m" in data else None),
-    )  # fmt: skip
+        vehicle_mass_kg=_number(label, "vehicle.", vehicle, "mass_kg"),
+        vehicle_frequency_hz=_number(label, "vehicle.", vehicle, "bounce_frequency_hz"),
+        vehicle_damping=_number(label, "vehicle.", vehicle, "bounce_damping"),
+        speed_m_per_s=_number(label, "", data, "speed_m_per_s"),
+        step_height_m=_number(label, "road.", road, "step_height_m", 0.0),
+        roughness=_text(label, "road.roughness", road, "roughness", "none"),
+        seed=_integer(label, "road.", road, "seed", 0, PARAMETERS["seed"]),
+        tyre_patch_m=_number(label, "road.", road, "tyre_patch_m", 0.0),
+        approach_m=_number(label, "road.", road, "approach_m", 0.0),
+        measured_profile=_profile(label, road["profile"]) if "profile" in road else None,
+        gravity_m_per_s2=_number(label, "", data, "gravity_m_per_s2", 9.81),
+        response_point_m=_number(label, "", data, "response_point_m", None),
+    )
+
+
+def _profile(label: str, given) -> ProfileTable:
+    if not isinstance(given, dict) or {"x_m", "height_m"} - set(given):
+        raise ValueError(f"{label}: road.profile needs x_m and height_m")
+    known_keys(label, "road.profile.", given, PROFILE_KEYS)
+    return ProfileTable(_numbers(label, "road.profile.x_m", given["x_m"], MAX_PROFILE_POINTS),
+                        _numbers(label, "road.profile.height_m", given["height_m"], MAX_PROFILE_POINTS),
+                        _text(label, "road.profile.name", given, "name", "measured profile")[:120])  # fmt: skip
+
+
+_REQUIRED = object()
+
+
+def _number(label: str, prefix: str, mapping: dict, key: str, default=_REQUIRED):
+    """A finite number (an int or a float, not a boolean, text or list) at ``key``, or ``default``."""
+    if key not in mapping:
+        if default is _REQUIRED:
+            raise ValueError(f"{label}: {prefix}{key} is missing")
+        return default
+    return _value(label, f"{prefix}{key}", mapping[key])
+
+
+def _value(label: str, where: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{label}: {where} = {str(value)[:40]!r} is not a number")
+    return check_number(f"{label}: {where}", value)
+
+
+def _integer(label: str, prefix: str, mapping: dict, key: str, default: int, parameter) -> int:
+    """A whole number at ``key`` in the parameter's range (``3.0`` passes; ``3.9`` and ``true`` do not)."""
+    if key not in mapping:
+        return default
+    return parameter.check(mapping[key], f"{label}: {prefix}{key}")
+
+
+def _text(label: str, where: str, mapping: dict, key: str, default: str) -> str:
+    value = mapping.get(key, default)
+    if not isinstance(value, str):
+        raise ValueError(f"{label}: {where} = {str(value)[:40]!r} is not text")
+    return value
+
+
+def _numbers(label: str, where: str, values, most: int) -> tuple[float, ...]:
+    if not isinstance(values, list):
+        raise ValueError(f"{label}: {where} must be a list of numbers")
+    if len(values) > most:
+        raise ValueError(f"{label}: {where} has {len(values)} values; at most {most} are accepted")
+    return tuple(_value(label, f"{where}[{i}]", value) for i, value in enumerate(values))
 
 
 def read_scenario(source: str | Path | bytes, name: str | None = None) -> Scenario:
@@ -199,21 +257,6 @@ def _section(label, data, name) -> dict:
     if not isinstance(section, dict):
         raise ValueError(f"{label}: {name} must be a table of keys")
     return section
-
-
-def _known(label, prefix, mapping, allowed) -> None:
-    unknown = sorted(set(mapping) - allowed)
-    if unknown:
-        raise ValueError(f"{label}: unknown key {prefix}{unknown[0]}; expected one of {', '.join(sorted(allowed))}")
-
-
-def _required(label, where, mapping, key) -> float:
-    if key not in mapping:
-        raise ValueError(f"{label}: {where} is missing")
-    value = mapping[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{label}: {where} = {str(value)[:40]!r} is not a finite number")
-    return float(value)
 
 
 def _modes_dict(table: ModeTable) -> dict:

@@ -6,6 +6,7 @@ range, so that a message can be shown to a user as it is.
 
 from __future__ import annotations
 
+import difflib
 import math
 from numbers import Integral, Real
 
@@ -30,8 +31,12 @@ def check_number(
 ) -> float:
     """Return ``value`` as a float, or raise if it is not a finite number in range."""
     if type(value) is not float and (isinstance(value, bool) or not isinstance(value, Real)):  # floats skip the ABC
-        raise ValueError(f"{name} = {value!r} is not a number; expected {_describe(low, high, low_open, high_open)}")
-    value = float(value)
+        raise ValueError(f"{name} = {_shown(value)} is not a number; expected {_describe(low, high, low_open, high_open)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer beyond any float
+        raise ValueError(f"{name} = {_shown(value)} is out of range; expected "
+                         f"{_describe(low, high, low_open, high_open)}") from None
     if not math.isfinite(value):
         raise ValueError(f"{name} = {value} is not finite; expected {_describe(low, high, low_open, high_open)}")
     too_low = low is not None and (value <= low if low_open else value < low)
@@ -41,12 +46,22 @@ def check_number(
     return value
 
 
+def _shown(value) -> str:
+    """A value as a message shows it: at most 40 characters, so that a hostile value cannot flood a page."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**30:
+        return f"an integer of {len(str(abs(value))) if abs(value) < 10**4000 else 'over 4000'} digits"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def check_integer(name: str, value, low: int, high: int) -> int:
-    """Return ``value`` as an int, or raise if it is not an integer in [low, high]."""
+    """Return ``value`` as an int, or raise if it is not an integer in [low, high] (2.0 passes; 3.9 and True do not)."""
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
     if isinstance(value, bool) or not isinstance(value, Integral):
-        raise ValueError(f"{name} = {value!r} is not an integer; expected an integer from {low} to {high}")
+        raise ValueError(f"{name} = {_shown(value)} is not an integer; expected an integer from {low} to {high}")
     if not low <= value <= high:
-        raise ValueError(f"{name} = {value} is out of range; expected an integer from {low} to {high}")
+        raise ValueError(f"{name} = {_shown(value)} is out of range; expected an integer from {low} to {high}")
     return int(value)
 
 
@@ -56,3 +71,18 @@ def check_choice(name: str, value, choices: tuple[str, ...]) -> str:
         listed = ", ".join(repr(c) for c in choices)
         raise ValueError(f"{name} = {value!r} is not recognised; expected one of {listed}")
     return value
+
+
+def suggestion(key: str, known) -> str:
+    """``: did you mean NAME?`` for the known name nearest to a misspelt ``key``, or ''."""
+    close = difflib.get_close_matches(str(key), [str(name) for name in known], n=1, cutoff=0.6)
+    return f": did you mean {close[0]}?" if close else ""
+
+
+def known_keys(label: str, prefix: str, mapping: dict, allowed) -> None:
+    """Refuse the first key of ``mapping`` not in ``allowed``, naming it and the nearest known key."""
+    for key in mapping:
+        if key not in allowed:
+            shown = str(key)[:60]
+            raise ValueError(f"{label}: unknown key {prefix}{shown}{suggestion(key, allowed)} (expected one of "
+                             f"{', '.join(sorted(allowed))})")  # fmt: skip

@@ -22,15 +22,31 @@ from pathlib import Path
 import numpy as np
 
 from .files import read_keyed
+from .validation import known_keys
 from .vehicle import LumpedVehicle
 from .vehicles import GRAVITY, SPECS, Articulation, Axle, Body, assemble
 
 MAX_BYTES = 1_000_000
+# A B-triple road train has 11 to 13 axles and heavy-haul modular trailers in normal traffic up to about
+# 20 axle lines; 24 axles on 8 bodies covers them, and keeps a vehicle's model small (at most 40 states).
+MAX_AXLES, MAX_BODIES = 24, 8
+LIMITS_REASON = "the longest road trains and heavy-haul combinations have about 20 axles"
+BODY_MASS = (200.0, 150_000.0)  # kg: a light trailer's frame to the heaviest abnormal-load body
+AXLE_MASS = (20.0, 5_000.0)  # kg: an unsprung mass, wheels and brakes included
+RANGES = {  # key: (low, high, unit, unit slips that would explain a value out of range)
+    "pitch_inertia_kg_m2": (0.0, 1.0e8, "kg·m²", ()),
+    "centre_m": (0.0, 100.0, "m", (("mm", 1e-3), ("cm", 1e-2))),
+    "position": (0.0, 100.0, "m", (("mm", 1e-3), ("cm", 1e-2))),
+    "suspension_stiffness_N_per_m": (1.0e3, 1.0e9, "N/m", (("kN/m", 1e3), ("MN/m", 1e6))),
+    "suspension_damping_N_s_per_m": (0.0, 1.0e7, "N·s/m", (("kN·s/m", 1e3),)),
+    "tyre_stiffness_N_per_m": (1.0e4, 1.0e9, "N/m", (("kN/m", 1e3), ("MN/m", 1e6))),
+    "tyre_damping_N_s_per_m": (0.0, 1.0e7, "N·s/m", (("kN·s/m", 1e3),)),
+}
+TOP_KEYS = ("name", "source", "bodies", "axles", "articulation")
 BODY_KEYS = {"mass_kg": "mass", "pitch_inertia_kg_m2": "pitch_inertia", "centre_m": "centre"}
 AXLE_KEYS = {"position_m": "position", "mass_kg": "mass", "suspension_stiffness_N_per_m": "suspension_stiffness",
              "suspension_damping_N_s_per_m": "suspension_damping", "tyre_stiffness_N_per_m": "tyre_stiffness",
              "tyre_damping_N_s_per_m": "tyre_damping"}  # fmt: skip
-POSITIVE = {"mass_kg", "suspension_stiffness_N_per_m", "tyre_stiffness_N_per_m"}
 
 
 @dataclass(frozen=True)
@@ -80,41 +96,72 @@ def read_vehicle(source: str | Path | bytes, name: str | None = None) -> Vehicle
 
 
 def spec_from_dict(data, label: str = "vehicle file") -> VehicleSpec:
-    """A :class:`VehicleSpec` from the file's keys, each value checked."""
+    """A :class:`VehicleSpec` from the file's keys, each value checked; an unknown key is refused by name."""
     if not isinstance(data, dict):
         raise ValueError(f"{label}: expected an object with name, bodies and axles")
-    for key in ("bodies", "axles"):
+    known_keys(label, "", data, TOP_KEYS)
+    for key, most in (("bodies", MAX_BODIES), ("axles", MAX_AXLES)):
         if not isinstance(data.get(key), list) or not data[key]:
             raise ValueError(f"{label}: {key!r} must be a non-empty list")
-    bodies = tuple(Body(**{field: _number(label, f"bodies[{i}].{key}", body, key, key == "mass_kg")
-                           for key, field in BODY_KEYS.items()})
-                   for i, body in enumerate(_objects(label, "bodies", data["bodies"])))  # fmt: skip
+        if len(data[key]) > most:
+            raise ValueError(f"{label}: {len(data[key])} {key} are given; at most {most} are accepted "
+                             f"({LIMITS_REASON})")  # fmt: skip
+    bodies = []
+    for i, body in enumerate(_objects(label, "bodies", data["bodies"])):
+        known_keys(label, f"bodies[{i}].", body, BODY_KEYS)
+        bodies.append(Body(**{field: _number(label, f"bodies[{i}].{key}", body, key)
+                              for key, field in BODY_KEYS.items()}))  # fmt: skip
     axles = []
     for i, axle in enumerate(_objects(label, "axles", data["axles"])):
+        known_keys(label, f"axles[{i}].", axle, {"body", *AXLE_KEYS})
         body = axle.get("body")
         if not isinstance(body, int) or isinstance(body, bool) or not 0 <= body < len(bodies):
-            raise ValueError(f"{label}: axles[{i}].body = {body!r} must be a body index from 0 to {len(bodies) - 1}")
-        values = {field: _number(label, f"axles[{i}].{key}", axle, key, key in POSITIVE,
-                                 optional=key == "tyre_damping_N_s_per_m")
+            raise ValueError(f"{label}: axles[{i}].body = {str(body)[:20]} must be a body index from 0 to "
+                             f"{len(bodies) - 1}")  # fmt: skip
+        values = {field: _number(label, f"axles[{i}].{key}", axle, key, optional=key == "tyre_damping_N_s_per_m")
                   for key, field in AXLE_KEYS.items()}  # fmt: skip
         axles.append(Axle(body, **values))
-    joint = data.get("articulation")
-    articulation = None
-    if joint is not None:
-        if not isinstance(joint, dict) or {"tractor", "trailer", "position_m"} - set(joint):
-            raise ValueError(f"{label}: articulation must be null or {{tractor, trailer, position_m}}")
-        for key in ("tractor", "trailer"):
-            if not isinstance(joint[key], int) or not 0 <= joint[key] < len(bodies):
-                raise ValueError(f"{label}: articulation.{key} = {joint[key]!r} must be a body index")
-        articulation = Articulation(joint["tractor"], joint["trailer"],
-                                    _number(label, "articulation.position_m", joint, "position_m", False))  # fmt: skip
-    spec = VehicleSpec(str(data.get("name", label))[:80], str(data.get("source", ""))[:200], bodies, tuple(axles),
-                       articulation, label)  # fmt: skip
+    articulation = _articulation(label, data.get("articulation"), len(bodies))
+    _check_support(label, bodies, axles, articulation)
+    spec = VehicleSpec(str(data.get("name", label))[:80], str(data.get("source", ""))[:200], tuple(bodies),
+                       tuple(axles), articulation, label)  # fmt: skip
     try:
         spec.model()
     except (ValueError, np.linalg.LinAlgError) as error:
         raise ValueError(f"{label}: the vehicle cannot be assembled: {error}") from None
     return spec
+
+
+def _articulation(label: str, joint, bodies: int) -> Articulation | None:
+    if joint is None:
+        return None
+    if not isinstance(joint, dict) or {"tractor", "trailer", "position_m"} - set(joint):
+        raise ValueError(f"{label}: articulation must be null or {{tractor, trailer, position_m}}")
+    known_keys(label, "articulation.", joint, {"tractor", "trailer", "position_m"})
+    for key in ("tractor", "trailer"):
+        index = joint[key]
+        if not isinstance(index, int) or isinstance(index, bool) or not 0 <= index < bodies:
+            raise ValueError(f"{label}: articulation.{key} = {str(index)[:20]} must be a body index from 0 to "
+                             f"{bodies - 1}")  # fmt: skip
+    if joint["tractor"] == joint["trailer"]:
+        raise ValueError(f"{label}: articulation.tractor and .trailer are both body {joint['tractor']}; "
+                         "a body cannot rest on itself")  # fmt: skip
+    return Articulation(joint["tractor"], joint["trailer"],
+                        _number(label, "articulation.position_m", joint, "position_m"))  # fmt: skip
+
+
+def _check_support(label: str, bodies: list[Body], axles: list[Axle], articulation: Articulation | None) -> None:
+    """Every body stands on axles: one for bounce alone, two apart (or one and the fifth wheel) to pitch."""
+    for b, body in enumerate(bodies):
+        positions = {axle.position for axle in axles if axle.body == b}
+        hinged = articulation is not None and articulation.trailer == b
+        if not positions:
+            raise ValueError(f"{label}: body {b} has no axles; give it at least one (a trailer too: the fifth "
+                             "wheel carries only its front)")  # fmt: skip
+        if body.pitch_inertia > 0 and len(positions) < 2 and not hinged:
+            raise ValueError(f"{label}: body {b} pitches (pitch_inertia_kg_m2 > 0) but stands on axles at one "
+                             "position only; give it a second axle position, or pitch_inertia_kg_m2 0 for bounce "
+                             "only")  # fmt: skip
 
 
 def library_spec(kind: str) -> VehicleSpec:
@@ -134,7 +181,8 @@ def _objects(label, key, items):
     return items
 
 
-def _number(label, where, mapping, key, positive, optional=False):
+def _number(label, where, mapping, key, optional=False):
+    """The value of ``key``, a finite number within its plausible range (:data:`RANGES`), with a unit hint."""
     if key not in mapping:
         if optional:
             return 0.0
@@ -142,8 +190,19 @@ def _number(label, where, mapping, key, positive, optional=False):
     value = mapping[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or abs(value) == float("inf"):
         raise ValueError(f"{label}: {where} = {str(value)[:40]!r} is not a finite number")
-    if value < 0 or (positive and value == 0):
-        bound = "> 0" if positive else ">= 0"
-        raise ValueError(f"{label}: {where} = {value!r} is out of range; expected {bound}")
+    if key == "mass_kg":
+        low, high, unit, slips = (*(AXLE_MASS if where.startswith("axles") else BODY_MASS), "kg", (("t", 1000.0),))
+    else:
+        low, high, unit, slips = RANGES[key if key in RANGES else "position"]
+    if not low <= value <= high:
+        hint = unit_hint(value, low, high, unit, slips)
+        raise ValueError(f"{label}: {where} = {value:g} is out of range; expected {low:g} to {high:g} {unit}{hint}")
     return float(value)
 
+
+def unit_hint(value: float, low: float, high: float, unit: str, slips) -> str:
+    """`` (did you mean 14 t = 14000 kg?)`` when a common unit slip brings ``value`` into [low, high]."""
+    for slip, factor in slips:
+        if low <= value * factor <= high:
+            return f" (did you mean {value:g} {slip} = {value * factor:g} {unit}?)"
+    return ""
