@@ -381,6 +381,18 @@ class Case:
         return self.replace(kappa=total_mass(own) / self.first_modal_mass, gamma=mode.frequency / self.omega_1,
                             zeta_v=mode.damping_ratio)  # fmt: skip
 
+    def vehicle_scaling(self) -> dict[str, float] | None:
+        """How far the vehicle is from its own model: factors on its total mass, its body-bounce frequency and
+        that mode's damping ratio (each 1 for a vehicle as it is); None for the paper's sprung mass, which has
+        no model of its own. A mass factor alone scales stiffnesses and dampers with it."""
+        if self.vehicle == "sdof":
+            return None
+        own = self._unscaled_vehicle()
+        mode = bounce_mode(own)
+        damping = self.zeta_v / mode.damping_ratio if mode.damping_ratio > 0 else (1.0 if self.zeta_v == 0 else math.inf)
+        return {"mass_factor": self.vehicle_mass / total_mass(own), "frequency_factor": self.omega_v / mode.frequency,
+                "damping_factor": damping}  # fmt: skip
+
     def vehicle_model(self) -> LumpedVehicle:
         """The vehicle, scaled to the case's mass, bounce frequency and damping."""
         return self._vehicle

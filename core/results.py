@@ -255,4 +255,5 @@ class Result:
             values["inputs"] = self.case.nondimensional()
             values["physical"] = self.case.physical()
             values["model"]["road"] = self.case.road
+            values["model"]["vehicle_scaling"] = self.case.vehicle_scaling()
         return values

@@ -21,6 +21,7 @@ import numpy as np
 from core import __version__, compiled
 from core.case import Case
 from core.effects import Effect
+from core import files as from_files
 from core.files import write_atomically
 from core.guideline import THRESHOLD
 from core.modes_file import read_modes
@@ -83,7 +84,10 @@ BRIDGE_OPTIONS = {  # option: (help, default from the reference bridge)
 
 PHYSICAL_OPTIONS = {  # option: (help, its non-dimensional twin)
     "--speed-kmh": ("vehicle speed V (km/h); sets α = πV/(ω₁L)", "--alpha"),
-    "--vehicle-mass-t": ("vehicle mass m_v (t); sets κ = m_v/M₁ (2m_v/(mL) on one span)", "--kappa"),
+    "--vehicle-mass-t": ("vehicle mass m_v (t); sets κ = m_v/M₁ (2m_v/(mL) on one span); a truck's stiffnesses and "
+                         "dampers scale with it, so its frequencies and damping ratios are kept", "--kappa"),
+    "--vehicle-frequency-hz": ("the vehicle's body-bounce frequency f_v (Hz); sets γ = 2πf_v/ω₁", "--gamma"),
+    "--vehicle-damping": ("the vehicle's body-bounce damping ratio; sets ζ_v", "--zeta-v"),
     "--step-mm": ("step height at the entry H_s (mm); sets h_s = H_s/y_st", "--bump"),
 }
 
@@ -128,12 +132,14 @@ def _spans(text: str) -> tuple[float, ...]:
 
 def _add_model_options(parser: argparse.ArgumentParser) -> None:
     """Vehicle, bridge and road beyond the paper's; shared by `run`, `report` and `sweep`."""
-    parser.add_argument("--vehicle", choices=tuple(VEHICLES), default="sdof",
-                        help="vehicle model, scaled so its body-bounce mode has γ, κ and ζ_v "
-                        "[default: %(default)s]")  # fmt: skip
-    parser.add_argument("--own-vehicle", action="store_true",
-                        help="use the vehicle model's own mass, bounce frequency and damping "
-                        "(sets γ, κ and ζ_v)")  # fmt: skip
+    parser.add_argument("--vehicle", choices=tuple(VEHICLES), default=None,
+                        help="vehicle model [default: sdof, the paper's sprung mass at γ = 1, κ = 0.32, ζ_v = 0.05]; "
+                        "a truck runs as it is (its own masses, frequencies and damping) unless a vehicle "
+                        "parameter is given: γ, κ, ζ_v, --vehicle-mass-t, --vehicle-frequency-hz or "
+                        "--vehicle-damping scale it to that")  # fmt: skip
+    parser.add_argument("--own-vehicle", action="store_true", default=None,
+                        help="insist on the vehicle's own mass, bounce frequency and damping (refuses the vehicle "
+                        "parameters)")  # fmt: skip
     parser.add_argument("--vehicle-file", type=Path, metavar="PATH",
                         help="your own vehicle from a JSON or TOML file (see `vbi vehicle --help`); it runs "
                         "as it is, with its own mass, frequencies and damping, unless --vehicle-mass-t "
@@ -143,21 +149,19 @@ def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--modes-file", type=Path, metavar="PATH",
                         help="bridge modes from a CSV or JSON file (see docs/beyond-the-paper.md); "
                         "sets span, f₁ and modes")  # fmt: skip
-    parser.add_argument("--roughness", choices=ROUGHNESS, default="none",
-                        help="ISO 8608 roughness class, added to the step [default: %(default)s]")  # fmt: skip
+    parser.add_argument("--roughness", choices=ROUGHNESS, default=None,
+                        help="ISO 8608 roughness class, added to the step [default: none]")  # fmt: skip
     parser.add_argument("--profile-file", type=Path, metavar="PATH",
                         help="a measured road profile: CSV rows x, height in metres from the bridge entry")  # fmt: skip
-    parser.add_argument(
-        "--seed", type=_integer, default=0, help="roughness realisation, 0–2³²−1 [default: %(default)s]"
-    )
-    parser.add_argument("--approach", type=_number, default=0.0, metavar="METRES",
+    parser.add_argument("--seed", type=_integer, default=None, help="roughness realisation, 0–2³²−1 [default: 0]")
+    parser.add_argument("--approach", type=_number, default=None, metavar="METRES",
                         help="rough road before the entry, 0–1000 m; the vehicle starts at rest there "
-                        "[default: %(default)g]")  # fmt: skip
+                        "[default: 0]")  # fmt: skip
     parser.add_argument("--response-point", type=_number, default=None, metavar="METRES",
                         help="where deflections are measured, in m from the entry [default: midspan of the "
                         "longest span]")  # fmt: skip
-    parser.add_argument("--tyre-patch", type=_number, default=0.0, metavar="METRES",
-                        help="moving-average tyre-patch filter length, 0–1 m [default: %(default)g]")  # fmt: skip
+    parser.add_argument("--tyre-patch", type=_number, default=None, metavar="METRES",
+                        help="moving-average tyre-patch filter length, 0–1 m [default: 0]")  # fmt: skip
 
 
 def _add_case_options(parser: argparse.ArgumentParser) -> None:
@@ -172,10 +176,9 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
     for option, (text, _) in PHYSICAL_OPTIONS.items():
         parser.add_argument(option, type=_number, default=None, help=text)
     for option, (text, default) in BRIDGE_OPTIONS.items():
-        parser.add_argument(option, type=_number, default=default, help=f"{text} [default: %(default).6g]")
-    parser.add_argument(
-        "--modes", type=_integer, default=defaults.modes, help="number of bridge modes, 1–20 [default: %(default)s]"
-    )
+        parser.add_argument(option, type=_number, default=None, help=f"{text} [default: {default:.6g}]")
+    parser.add_argument("--modes", type=_integer, default=None,
+                        help=f"number of bridge modes, 1–20 [default: {defaults.modes}]")  # fmt: skip
     parser.add_argument("--method", choices=METHODS, default="iterative", help="coupling route [default: %(default)s]")
     parser.add_argument(
         "--tol",
@@ -220,23 +223,58 @@ def refuse_physical_twins(args) -> None:
             raise ValueError(f"{option} and {twin} set the same thing; give one of them")
 
 
+VEHICLE_TWINS = ("--gamma", "--kappa", "--zeta-v", "--vehicle-mass-t", "--vehicle-frequency-hz", "--vehicle-damping")
+
+
 def refuse_twins(args) -> None:
-    """:func:`refuse_physical_twins`, and neither --own-vehicle nor --vehicle-file with the γ, κ, ζ_v they set."""
+    """:func:`refuse_physical_twins`; --vehicle-file with no --vehicle; --own-vehicle with no vehicle parameter."""
     refuse_physical_twins(args)
-    own = "--own-vehicle" if getattr(args, "own_vehicle", False) else None
-    if getattr(args, "vehicle_file", None) is not None:
-        if own or args.vehicle != "sdof":
-            raise ValueError("--vehicle-file gives the vehicle, so drop --vehicle and --own-vehicle")
-        own = "--vehicle-file"
-    if own:
-        for twin in ("--gamma", "--kappa", "--zeta-v"):
+    if getattr(args, "vehicle_file", None) is not None and getattr(args, "vehicle", None) not in (None, "sdof"):
+        raise ValueError("--vehicle-file gives the vehicle, so drop --vehicle")
+    if getattr(args, "own_vehicle", False):
+        for twin in VEHICLE_TWINS:
             if _given(args, twin):
-                raise ValueError(f"{own} sets γ, κ and ζ_v from the vehicle itself, so {twin} cannot be given "
-                                 "with it; drop one (--vehicle-mass-t scales the vehicle's mass)")  # fmt: skip
+                raise ValueError(f"--own-vehicle keeps the vehicle's own mass, frequencies and damping, so {twin} "
+                                 "cannot be given with it; drop one")  # fmt: skip
 
 
-SCENARIO_FREE = {"method", "tol", "update", "max_iterations", "json", "csv", "realisations", "title", "notes",
-                 "out", "command", "scenario", "option_defaults"}  # options that do not describe the case
+def runs_as_it_is(args) -> bool:
+    """A library truck or a file vehicle runs with its own masses, frequencies and damping (the paper's
+    sprung mass with the paper's γ = 1, κ = 0.32, ζ_v = 0.05), unless a vehicle parameter is given."""
+    return bool(args.own_vehicle) or args.vehicle_file is not None or args.vehicle != "sdof"
+
+
+MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", "seed": 0, "approach": 0.0,
+                  "tyre_patch": 0.0}  # fmt: skip
+# Options that describe the case, which --scenario gives whole: each defaults to None, so that one given is
+# seen as given even when its value equals the default.
+CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
+              *(o[2:].replace("-", "_") for o in BRIDGE_OPTIONS), "modes", *MODEL_DEFAULTS, "vehicle_file", "spans",
+              "modes_file", "profile_file", "response_point")  # fmt: skip
+
+
+def given_case_options(args) -> list[str]:
+    """The case options given on the command line, as typed (``--span``)."""
+    return ["--" + dest.replace("_", "-") for dest in CASE_DESTS if getattr(args, dest, None) is not None]
+
+
+def fill_defaults(args) -> None:
+    """Give each case option not on the command line its default (the reference bridge, the paper's road)."""
+    defaults = Case()
+    values = {**MODEL_DEFAULTS, "modes": defaults.modes,
+              **{o[2:].replace("-", "_"): default for o, (_, default) in BRIDGE_OPTIONS.items()}}  # fmt: skip
+    for dest, default in values.items():
+        if getattr(args, dest, None) is None:
+            setattr(args, dest, default)
+
+
+def refuse_disagreeing_spans(args) -> None:
+    """--spans sets the length; --span with it must agree with their sum."""
+    if getattr(args, "spans", None) and getattr(args, "span", None) is not None:
+        total = sum(args.spans)
+        if not math.isclose(args.span, total, rel_tol=1e-9):
+            raise ValueError(f"--span {args.span:g} disagrees with --spans, whose lengths sum to {total:g} m; "
+                             "give one of them")  # fmt: skip
 
 
 def case_from_args(args) -> Case:
@@ -246,19 +284,20 @@ def case_from_args(args) -> Case:
     to the last bit or two, and solves to the same numbers within 1e-12 of σ_ε (tests).
     """
     if getattr(args, "scenario", None) is not None:
-        defaults = getattr(args, "option_defaults", {})
-        given = [name for name, value in vars(args).items()
-                 if name not in SCENARIO_FREE and name in defaults and value != defaults[name]]  # fmt: skip
+        given = given_case_options(args)
         if given:
-            option = "--" + given[0].replace("_", "-")
-            raise ValueError(f"--scenario gives the whole case, so {option} cannot be given with it")
+            raise ValueError(f"--scenario gives the whole case, so {given[0]} cannot be given with it (output "
+                             "options such as --effect, --csv and --json can)")  # fmt: skip
         return read_scenario(args.scenario).case()
+    refuse_disagreeing_spans(args)
+    fill_defaults(args)
     return _case_from_options(args)
 
 
 def _case_from_options(args) -> Case:
     refuse_twins(args)
     defaults = Case()
+    given = {field: getattr(args, field) for field in ("gamma", "kappa", "zeta_v") if getattr(args, field) is not None}
     for _, (field, _) in CASE_OPTIONS.items():
         if getattr(args, field) is None:
             setattr(args, field, getattr(defaults, field))
@@ -273,12 +312,21 @@ def _case_from_options(args) -> Case:
         omega_1=2 * math.pi * frequency,
         **model_from_args(args),
     )
-    case = case.with_own_vehicle() if args.own_vehicle or args.vehicle_file is not None else case
+    if runs_as_it_is(args):  # the vehicle's own values, then those the user gave on top
+        case = case.with_own_vehicle()
+        case = case.replace(**given) if given else case
     return with_physical_options(case, args)
 
 
 def with_physical_options(case: Case, args) -> Case:
-    """``case`` with --vehicle-mass-t, --speed-kmh and --step-mm applied, in that order (y_st follows the mass)."""
+    """``case`` with --vehicle-mass-t, --vehicle-frequency-hz, --vehicle-damping, --speed-kmh and --step-mm applied,
+    in that order (y_st follows the mass). A truck's mass scales with its frequencies and damping ratios kept."""
+    if _given(args, "--vehicle-frequency-hz"):
+        frequency = PARAMETERS["vehicle_frequency"].check(args.vehicle_frequency_hz, "--vehicle-frequency-hz")
+        case = case.replace(gamma=PARAMETERS["gamma"].check(2 * math.pi * frequency / case.omega_1,
+                                                            "γ from --vehicle-frequency-hz"))  # fmt: skip
+    if _given(args, "--vehicle-damping"):
+        case = case.replace(zeta_v=PARAMETERS["zeta_v"].check(args.vehicle_damping, "--vehicle-damping"))
     if _given(args, "--vehicle-mass-t"):
         mass = PARAMETERS["vehicle_mass"].check(1000 * args.vehicle_mass_t, "--vehicle-mass-t (in kg)")
         case = case.replace(kappa=PARAMETERS["kappa"].check(mass / case.first_modal_mass, "κ from --vehicle-mass-t"))
@@ -548,6 +596,7 @@ def format_summary(result: Result) -> str:
             if case.beyond_paper
             else []
         ),
+        *([f"Vehicle    {scaling_text(case)}"] if case.vehicle != "sdof" else []),
         f"Error      σ_ε = {_percent(result.std_error)}, max|ε| = {_percent(result.max_error)}",
         f"Verdict    interaction is {verdict} (σ_ε {comparison} {_percent(THRESHOLD)})",
         f"Guideline  the paper's guideline says {guide_says} ({guide.reason}); it {agreement}",
@@ -560,6 +609,19 @@ def format_summary(result: Result) -> str:
     lines += format_wheel_loads(result) + format_effects(result)
     lines += [f"Warning    {text}" for text in result.warnings]
     return "\n".join(lines)
+
+
+def scaling_text(case: Case) -> str:
+    """What was scaled of a truck, in words: "as it is", or its factors."""
+    factors = case.vehicle_scaling()
+    changed = [f"{what} ×{factors[key]:.4g}" for key, what in
+               (("mass_factor", "mass"), ("frequency_factor", "bounce frequency"), ("damping_factor", "damping"))
+               if not math.isclose(factors[key], 1.0, rel_tol=1e-6)]  # fmt: skip
+    if not changed:
+        return "as it is: its own masses, frequencies and damping"
+    kept = "; stiffnesses and dampers scale with the mass, so its frequencies and damping ratios are kept"
+    return "scaled from its own model: " + ", ".join(changed) + (kept if len(changed) == 1 and "mass" in changed[0]
+                                                                  else "")  # fmt: skip
 
 
 def format_wheel_loads(result: Result) -> list[str]:
@@ -670,9 +732,9 @@ def progress_line(done: int, total: int, seconds: float) -> str:
 def _sweep(args) -> int:
     from core.sweep import parse_values, sweep
 
-    if args.own_vehicle:
-        raise ValueError("--own-vehicle sets γ, κ and ζ_v, which a sweep takes as values; give them explicitly")
-    refuse_physical_twins(args)
+    refuse_disagreeing_spans(args)
+    fill_defaults(args)
+    refuse_twins(args)
     defaults = Case()
     values = {field: parse_values(option, getattr(args, field) or repr(getattr(defaults, field)))
               for option, (field, _) in CASE_OPTIONS.items()}  # fmt: skip
@@ -681,7 +743,7 @@ def _sweep(args) -> int:
     bridge = {"span": sum(args.spans) if args.spans else args.span, "mass_per_length": args.mass_per_length,
               "omega_1": 2 * math.pi * args.bridge_frequency}  # fmt: skip
     base = Case(**{name: float(column[0]) for name, column in values.items()}, modes=args.modes, **bridge, **model)
-    if base.vehicle_file is not None:  # a file vehicle as it is, unless its γ, κ or ζ_v are swept
+    if runs_as_it_is(args):  # a truck as it is, unless its γ, κ or ζ_v (or their twins) are swept
         own = base.with_own_vehicle()
         for name in ("gamma", "kappa", "zeta_v"):
             if getattr(args, name) is None:
@@ -707,6 +769,11 @@ def _sweep(args) -> int:
 def _physical_axes(args, base: Case, values: dict) -> dict[str, np.ndarray]:
     """The non-dimensional axes that --speed-kmh, --vehicle-mass-t and --step-mm values stand for."""
     axes = {}
+    if _given(args, "--vehicle-frequency-hz"):
+        frequencies = _values_in_si(args.vehicle_frequency_hz, "--vehicle-frequency-hz", 1.0, "vehicle_frequency", "Hz")
+        axes["gamma"] = 2 * math.pi * frequencies / base.omega_1
+    if _given(args, "--vehicle-damping"):
+        axes["zeta_v"] = _values_in_si(args.vehicle_damping, "--vehicle-damping", 1.0, "zeta_v", "")
     if _given(args, "--speed-kmh"):
         speeds = _values_in_si(args.speed_kmh, "--speed-kmh", 1 / 3.6, "speed", "m/s")
         axes["alpha"] = math.pi * speeds / (base.omega_1 * base.span)
@@ -837,6 +904,29 @@ def _vehicle(args) -> int:
     return 0
 
 
+INPUT_OPTIONS = {"scenario": "--scenario", "vehicle_file": "--vehicle-file", "modes_file": "--modes-file",
+                 "profile_file": "--profile-file"}  # fmt: skip
+OUTPUT_OPTIONS = {"out": "--out", "csv": "--csv"}
+
+
+def check_outputs(args) -> None:
+    """Before any work: refuse an output that is one of the run's inputs, and one that cannot be written."""
+    inputs = {option: getattr(args, dest) for dest, option in INPUT_OPTIONS.items() if getattr(args, dest, None)}
+    if args.command == "vehicle" and Path(args.vehicle).exists():
+        inputs["VEHICLE"] = Path(args.vehicle)
+    outputs = {option: getattr(args, dest) for dest, option in OUTPUT_OPTIONS.items() if getattr(args, dest, None)}
+    if args.command == "figures":
+        return  # --out is a folder, made if need be
+    for option, path in outputs.items():
+        for source, given in inputs.items():
+            if from_files.same_file(path, given):
+                raise ValueError(f"{option} {str(path)!r} is the run's input {source}; it would be overwritten: "
+                                 "write to another file")  # fmt: skip
+        from_files.check_writable(path, option)
+    if len(outputs) == 2 and from_files.same_file(*outputs.values()):
+        raise ValueError(f"--out and --csv are the same file {str(outputs['--out'])!r}; give two files")
+
+
 def _silence_stdout() -> None:
     """Point standard output at /dev/null, so that Python's flush at exit does not fail again."""
     try:
@@ -849,10 +939,8 @@ def _silence_stdout() -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    commands_parser = next(action for action in parser._actions if isinstance(action, argparse._SubParsersAction))
-    chosen = commands_parser.choices[args.command]
-    args.option_defaults = {action.dest: action.default for action in chosen._actions}
     try:
+        check_outputs(args)
         commands = {"serve": _serve, "report": _report, "run": _run, "sweep": _sweep, "figures": _figures,
                     "vehicle": _vehicle}  # fmt: skip
         return commands[args.command](args)

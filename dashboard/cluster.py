@@ -8,6 +8,7 @@ import contextlib
 import logging
 import os
 import socket
+import struct
 import threading
 
 CONNECT_SECONDS = 10  # how long to try a scheduler before saying it cannot be reached
@@ -57,10 +58,51 @@ def _reachable(address: str, timeout: float) -> None:
     except ValueError:
         raise SchedulerUnreachable(f"the scheduler address {address!r} is not tcp://HOST:PORT") from None
     try:
-        socket.create_connection((host.strip("[]") or "127.0.0.1", port_number), timeout=timeout).close()
+        connection = socket.create_connection((host.strip("[]") or "127.0.0.1", port_number), timeout=timeout)
     except OSError as error:
         reason = error.strerror or type(error).__name__
         raise SchedulerUnreachable(f"cannot reach the Dask scheduler at {address} ({reason})") from None
+    with connection:
+        _check_handshake(connection, address, min(timeout, HANDSHAKE_SECONDS))
+
+
+HANDSHAKE_SECONDS = 5.0
+MAX_HANDSHAKE_BYTES = 65_536  # a Dask handshake is about 60 bytes
+
+
+def _check_handshake(connection: socket.socket, address: str, timeout: float) -> None:
+    """Refuse a server that does not greet as Dask does: a Dask server sends its handshake (one length-prefixed
+    message with its Python and pickle versions) as soon as a connection opens; a web server sends nothing, and
+    Dask's own client would wait for it, or read another protocol's bytes as a frame length (exabytes)."""
+    nothing = SchedulerUnreachable(f"nothing Dask answers at {address}: the server there did not greet as a Dask "
+                                   "scheduler does (is it the scheduler's port, e.g. 8786?)")  # fmt: skip
+    connection.settimeout(timeout)
+    try:
+        head = _receive(connection, 8)
+        (length,) = struct.unpack("<Q", head)
+        if not 0 < length <= MAX_HANDSHAKE_BYTES:
+            raise nothing
+        body = _receive(connection, length)
+        from distributed.protocol.core import loads
+        from distributed.protocol.utils import unpack_frames
+
+        greeting = loads(unpack_frames(body))
+    except SchedulerUnreachable:
+        raise
+    except Exception:  # a timeout, a closed connection, bytes that are not a Dask message
+        raise nothing from None
+    if not isinstance(greeting, dict) or "pickle-protocol" not in greeting:
+        raise nothing
+
+
+def _receive(connection: socket.socket, count: int) -> bytes:
+    data = b""
+    while len(data) < count:
+        chunk = connection.recv(count - len(data))
+        if not chunk:
+            raise ConnectionError("closed")
+        data += chunk
+    return data
 
 
 @contextlib.contextmanager

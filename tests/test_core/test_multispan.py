@@ -108,4 +108,6 @@ def test_a_missing_or_binary_modes_file_is_refused(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         read_modes(tmp_path / "nope.csv")
     with pytest.raises(ValueError, match="not UTF-8"):
+        read_modes(b"\xff\xfe\x81")
+    with pytest.raises(ValueError, match="NUL byte at byte 2"):
         read_modes(b"\xff\xfe\x00\x81")

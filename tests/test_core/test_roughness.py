@@ -70,7 +70,7 @@ def test_a_measured_profile_is_read_from_csv(tmp_path):
     "text, message",
     [
         ("x,h\n0,0\n", "at least 2"),
-        ("x,h\n0,0\n2,abc\n", "row 2.*not numbers"),
+        ("x,h\n0,0\n2,abc\n", "line 3.*not numbers"),
         ("x,h\n0,0\n5,1\n3,1\n", "increase strictly"),
         ("x,h\n1,0\n5,1\n", "start at 0"),
         ("x,h\n0\n", "two columns"),

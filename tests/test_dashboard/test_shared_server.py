@@ -60,7 +60,7 @@ def test_no_upload_name_or_content_reaches_the_page_as_markup(attack):
     assert_nothing_injected(app)
     app._profile_upload.filename = f"{attack}.csv"
     app._profile_upload.value = f"x,h\n0,0\n1,{attack}\n".encode()
-    assert "row 2" in app.status
+    assert "line 3" in app.status
     assert_nothing_injected(app)
 
 
