@@ -7,7 +7,7 @@ each wheel, the mode shapes and their rates under each wheel, the uncoupled moda
 8·(128·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
 of them) and the march's window vectors, or 480·wheels for the Anderson history, and for the monolithic
 route 24·states for its state history and 32 MB for a chunk of steps' stage shapes and their
-temporaries. The coefficients were checked against peak RSS measured on every route
+temporaries; and, once, 96·(2·vehicle dofs)² for the vehicle's model (a vehicle file has at most 24 axles). The coefficients were checked against peak RSS measured on every route
 (tests/test_core/test_memory_bound.py); the estimate covers the worst case, every Krylov vector used.
 """
 
@@ -28,6 +28,9 @@ _PER_WHEEL_GMRES = 8 * (2 * (KRYLOV_VECTORS + 1) + KRYLOV_VECTORS + 6)
 _GMRES = 8 * KRYLOV_VECTORS  # each pass's deflection at the response point
 _MONOLITHIC = 32 * 2**20  # a chunk of steps' stage shapes and their temporaries (core.coupling.CHUNK_BYTES)
 _PER_STATE = 24  # the monolithic route's state history, per sample and state
+# The vehicle's model, once: its mass, damping and stiffness matrices, its first-order system, the eigenvectors
+# and their inverse (complex), and the residues under each wheel: about a dozen arrays of (2·dofs)² numbers.
+_PER_VEHICLE_STATE_SQUARED = 8 * 12
 
 
 @dataclass(frozen=True)
@@ -70,7 +73,8 @@ def cost(crossing, method: str = "iterative", update: str = "auto", time_step: f
     per_sample += _PER_WHEEL_ANDERSON * wheels if anderson else 0
     per_sample += _PER_WHEEL_GMRES * wheels + _GMRES if gmres else 0
     per_sample += _PER_STATE * states if monolithic else 0
-    return Cost(samples, modes, wheels, states, samples * per_sample + (_MONOLITHIC if monolithic else 0))
+    vehicle = _PER_VEHICLE_STATE_SQUARED * (2 * crossing.vehicle.mass.shape[0]) ** 2
+    return Cost(samples, modes, wheels, states, samples * per_sample + vehicle + (_MONOLITHIC if monolithic else 0))
 
 
 def batch_size(crossing, most: int, update: str = "auto", budget: int | None = None) -> int:

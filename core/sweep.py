@@ -10,6 +10,7 @@ solve is a batch of one, so a sweep's row equals :func:`core.simulate` of its ca
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
@@ -161,7 +162,25 @@ class StudyGrid:
                 PARAMETERS[name].check(extreme.item())
             axes.append(axis)
         check_size(dict(zip(names, axes, strict=True)))
-        return cls(base, names, tuple(axes))
+        grid = cls(base, names, tuple(axes))
+        grid.check_budget()
+        return grid
+
+    def check_budget(self) -> None:
+        """Refuse the study before any case is solved if one of its cases would exceed the memory budget.
+
+        A case's cost grows with its samples, which grow as α falls and as the fastest frequency (γ's) rises,
+        and with modes and wheels; no other parameter changes it. So the corners of the grid, each axis at its
+        least and greatest value, hold its most costly case."""
+        extremes = [sorted({float(axis.min()), float(axis.max())}) if name != "seed" else [int(axis[0])]
+                    for name, axis in zip(self.names, self.axes, strict=True)]  # fmt: skip
+        for corner in itertools.product(*extremes):
+            case = self.base.replace(**dict(zip(self.names, corner, strict=True)))
+            try:
+                budget.check(budget.cost(case.crossing(), "iterative", "auto"))
+            except ValueError as error:
+                where = ", ".join(f"{name} = {value:g}" for name, value in zip(self.names, corner, strict=True))
+                raise ValueError(f"the study's case {where or 'of the base'}: {error}; nothing was solved") from None
 
     def __len__(self) -> int:
         return math.prod(len(axis) for axis in self.axes)
