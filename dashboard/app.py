@@ -8,11 +8,13 @@ import panel as pn
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # so that a plain checkout serves too
 
 from dashboard.explorer import Explorer  # noqa: E402
+from dashboard.plugin import install as install_plugin  # noqa: E402
 from dashboard.jobs import server_cache, server_pool  # noqa: E402
 from dashboard.serving import send_without_delay  # noqa: E402
 
 pn.extension("echarts", sizing_mode="stretch_width", notifications=False)
 send_without_delay()
+install_plugin()  # when served without `--plugins dashboard.plugin`: from the first session on
 
 
 def create_app():

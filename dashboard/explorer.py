@@ -43,6 +43,7 @@ from .inputs import (
     MODEL,
     NONDIMENSIONAL,
     PHYSICAL_RANGES,
+    physical_range,
     PUBLISHED_VEHICLES,
     SOLVER,
     TOLERANCES,
@@ -193,7 +194,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._own_vehicle.on_click(lambda event: self.use_own_vehicle())
         self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         self._roughness_study = RoughnessStudy(self)
-        self._link_note = self.apply_query(links.query_of(location.search)) if location is not None else ""
+        self._link_note = self.apply_query(links.query_of(location.search), links.dropped_keys(location.search)) \
+            if location is not None else ""  # fmt: skip
         self.status = self._link_note
         self.plots.large = self.present  # before any figure is built
         if self.present:
@@ -320,6 +322,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def _nondimensional_changed(self):
         if self._syncing:
             return
+        self._link_note = ""
         self._forget_presets()
         if self._sync_physical():
             self._solve()
@@ -339,6 +342,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         frequency, speed and step), recompute the non-dimensional case."""
         if self._syncing:
             return
+        self._link_note = ""
         self._forget_presets(bridge=True)
         try:
             self._check_physical()
@@ -385,6 +389,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     @param.depends("method", "tol", watch=True)
     def _solver_changed(self):
         if not self._syncing:
+            self._link_note = ""
             self._solve()
 
     @param.depends("case_preset", watch=True)
@@ -466,7 +471,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         if latest:
             if self.result is not None:  # the page's first solve pays for starting the workers: not typical
                 self._solve_seconds = time.perf_counter() - self._requested_at
-            self.status = self._link_note if self.result is None else ""
+            self.status = self._link_note  # until the visitor changes an input, the link's refusals stay said
         self.result = result
 
     def drags_live(self) -> bool:
@@ -495,11 +500,16 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         """The inputs a shared link carries."""
         return {name: links.encode(getattr(self, name)) for name in URL_PARAMETERS}
 
-    def apply_query(self, query: dict) -> str:
-        """Restore inputs from a link, key by key. Returns the message naming what was not applied ("" if all was)."""
+    def apply_query(self, query: dict, dropped: int = 0) -> str:
+        """Restore inputs from a link, key by key. Returns the message naming what was not applied ("" if all was).
+
+        A physical entry takes from a link only what it takes when typed (PHYSICAL_RANGES)."""
         checks = {"span_lengths": linkable_spans, "bridge_kind": linkable_bridge, "roughness": linkable_road,
-                  "vehicle_model": linkable_vehicle}  # fmt: skip
+                  "vehicle_model": linkable_vehicle,
+                  **{name: physical_range(name) for name in PHYSICAL_RANGES}}  # fmt: skip
         values, problems = links.read(self, query, URL_PARAMETERS, checks)
+        if dropped:
+            problems.append(("…", f"{dropped} more keys", f"a link carries at most {links.MAX_KEYS}"))
         with self._synchronising():
             for name, value in values.items():
                 try:

@@ -65,3 +65,14 @@ def linkable_vehicle(model: str) -> None:
 def linkable_road(road: str) -> None:
     if road == "measured":
         raise ValueError("a measured profile cannot come from a link; upload it")
+
+
+def physical_range(name: str):
+    """A link's check of physical entry ``name``: the range the page's own entry takes (PHYSICAL_RANGES)."""
+    low, high = PHYSICAL_RANGES[name]
+
+    def check(value) -> None:
+        if not low <= value <= high:
+            raise ValueError(f"outside {low:g}–{high:g}, the entry's own range")
+
+    return check

@@ -110,6 +110,19 @@ class WorkerPool:
         for executor in executors:
             executor.shutdown(wait=True, cancel_futures=True)
 
+    def stop(self) -> None:
+        """Stop at once: cancel what waits and kill the workers, whatever they are solving (the server stops)."""
+        with self._lock:
+            executors, self._executors = list(self._executors.values()), {}
+        for executor in executors:
+            processes = list(getattr(executor, "_processes", {}).values())  # tests/test_dashboard: fails loudly
+            executor.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                if process.is_alive():
+                    process.kill()
+            for process in processes:
+                process.join(5)
+
 
 class _Lane(Executor):
     def __init__(self, pool: WorkerPool, lane: str):
@@ -228,6 +241,12 @@ def server_pool() -> WorkerPool:
     if _SERVER_POOL is None:
         _SERVER_POOL = WorkerPool()
     return _SERVER_POOL
+
+
+def stop_server_pool() -> None:
+    """Kill this server process's workers, if it started any (the server is stopping)."""
+    if _SERVER_POOL is not None:
+        _SERVER_POOL.stop()
 
 
 def server_cache() -> ResultCache:

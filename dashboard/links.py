@@ -23,13 +23,16 @@ MAX_KEYS = 100
 
 
 def query_of(search: str) -> dict[str, str]:
-    """The keys and raw text values of a query string ("?a=1&b=x"). Panel's own ``query_params`` turns digit
-    strings into ints, which fails on a 5,000-digit value; this reads text only."""
-    try:
-        pairs = parse_qsl(str(search).removeprefix("?"), keep_blank_values=True, max_num_fields=MAX_KEYS)
-    except ValueError:  # more than MAX_KEYS keys: read none of them
-        return {}
-    return dict(pairs)
+    """The keys and raw text values of a query string ("?a=1&b=x"), at most MAX_KEYS of them (the first).
+    Panel's own ``query_params`` turns digit strings into ints, which fails on a 5,000-digit value; this reads
+    text only. A link of more keys keeps its first MAX_KEYS, and :func:`dropped_keys` says how many it lost."""
+    fields = [field for field in str(search).removeprefix("?").split("&") if field][:MAX_KEYS]
+    return dict(parse_qsl("&".join(fields), keep_blank_values=True))
+
+
+def dropped_keys(search: str) -> int:
+    """How many of a link's keys :func:`query_of` did not read (those beyond the first MAX_KEYS)."""
+    return max(0, len([field for field in str(search).removeprefix("?").split("&") if field]) - MAX_KEYS)
 
 
 def parse(parameter: param.Parameter, text) -> object:
