@@ -62,15 +62,15 @@ def check_writable(path: str | os.PathLike, option: str) -> None:
     path = Path(path)
     folder = path.parent
     if path.is_dir():
-        raise ValueError(f"{option} {str(path)!r} is a folder; give a file's path")
+        raise ValueError(f"cannot write {option} {str(path)!r}: it is a folder; give a file's path")
     if not folder.is_dir():
-        raise ValueError(f"{option} {str(path)!r}: the folder {str(folder)!r} does not exist")
+        raise ValueError(f"cannot write {option} {str(path)!r}: the folder {str(folder)!r} does not exist")
     if path.exists() and not path.is_file():
-        raise ValueError(f"{option} {str(path)!r} exists and is not a regular file")
+        raise ValueError(f"cannot write {option} {str(path)!r}: it exists and is not a regular file")
     try:  # the real test: the same temporary file write_atomically will make
         handle, probe = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp", dir=folder)
     except OSError as error:
-        raise ValueError(f"{option} {str(path)!r} cannot be written: {error.strerror or error}") from None
+        raise ValueError(f"cannot write {option} {str(path)!r}: {error.strerror or error}") from None
     os.close(handle)
     os.unlink(probe)
 

@@ -174,6 +174,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             callback=self._download_report, filename="vbi-report.html", label="Export report", color="primary",
             sizing_mode="stretch_width",
         )  # fmt: skip
+        self._make_upload_notes()
         self._modes_table = None  # an uploaded modes file, as core's hashable ModeTable
         self._upload = pn.widgets.FileInput(accept=".csv,.json", multiple=False, sizing_mode="stretch_width")
         self._upload.param.watch(self._uploaded, "value")

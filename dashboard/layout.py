@@ -58,12 +58,15 @@ class Layout:
             pn.pane.Markdown("Your own vehicle (JSON or TOML; `vbi vehicle five-axle --out truck.json` writes one "
                              "to start from):", styles={"font-size": "0.8em"}),
             self._vehicle_upload,
+            self.upload_notes["vehicle"],
             pn.pane.Markdown("Modes file (CSV or JSON, at most 2 MB; format in docs/beyond-the-paper.md):",
                              styles={"font-size": "0.8em"}),
             self._upload,
+            self.upload_notes["modes"],
             pn.pane.Markdown("Measured road profile (CSV rows x, height in metres from the entry):",
                              styles={"font-size": "0.8em"}),
             self._profile_upload,
+            self.upload_notes["profile"],
             sizing_mode="stretch_width",
         )  # fmt: skip
         presets = pn.Param(self.param, parameters=["case_preset", "bridge_preset", "present"], show_name=False)

@@ -61,6 +61,31 @@ def solve(case, method: str, tol: float) -> Outcome:
     return guarded(simulate, case, method=method, tol=tol)
 
 
+def read_upload(kind: str, data: bytes, name: str) -> Outcome:
+    """An uploaded file read by core's bounded reader for ``kind``, with what was read in words."""
+    return guarded(_read_upload, kind, data, name)
+
+
+def _read_upload(kind: str, data: bytes, name: str):
+    from core.modes_file import read_modes
+    from core.roughness import read_profile_table
+    from core.vehicle_file import read_vehicle
+    from core.vehicles import total_mass
+
+    if kind == "modes":
+        table = read_modes(data, name=name)
+        return table, (f"{name}: {table.modes} modes at {len(table.x)} stations over {table.span:g} m, "
+                       f"f₁ = {min(table.frequencies):.3g} Hz")  # fmt: skip
+    if kind == "vehicle":
+        spec = read_vehicle(data, name=name)
+        model = spec.model()
+        return spec, f"{name}: {spec.name}, {len(spec.axles)} axles, {total_mass(model) / 1000:.3g} t"
+    if kind == "profile":
+        table = read_profile_table(data, name=name)
+        return table, f"{name}: {len(table.x)} stations from {table.x[0]:g} to {table.x[-1]:g} m"
+    raise ValueError(f"unknown upload kind {kind!r}")
+
+
 def deck(result) -> Outcome:
     """Design effects along the deck of a result (:func:`core.effects.deck_effects`)."""
     return guarded(deck_effects, result)

@@ -55,7 +55,9 @@ def test_an_uploaded_modes_file_sets_the_bridge(app):
 def test_a_bad_upload_is_refused_with_the_reason_and_keeps_the_result(app, data, message):
     before = app.result
     app._upload.value = data
-    assert message in app.status and app.result is before and app.bridge_kind == "simple"
+    note = app.upload_notes["modes"].object
+    assert message in note and "was not used" in note and app.result is before and app.bridge_kind == "simple"
+    assert app.status == ""  # said once, beside the upload
 
 
 def test_choosing_a_file_bridge_before_uploading_says_so(app):
@@ -119,7 +121,7 @@ def test_an_uploaded_road_profile_is_the_road(app):
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
     assert "measured profile (measured-profile.csv)" in app.report_html()
     app._profile_upload.value = b"x,h\n0,0\n5,oops\n"
-    assert "line 3" in app.status and app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
+    assert "line 3" in app.upload_notes["profile"].object and app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
 
 
 def test_a_rough_approach_and_the_tyre_patch_are_applied_and_carried_by_the_link():
@@ -191,7 +193,8 @@ def test_a_bad_vehicle_file_is_named_and_the_last_result_stays(app):
     good = app.result
     app._vehicle_upload.filename = "bad.json"
     app._vehicle_upload.value = b'{"bodies": [{"mass_kg": -1, "pitch_inertia_kg_m2": 0, "centre_m": 0}], "axles": []}'
-    assert "The vehicle file was not used" in app.status and "bad.json" in app.status
+    note = app.upload_notes["vehicle"].object
+    assert "The vehicle file was not used" in note and "bad.json" in note
     assert app.result is good
 
 

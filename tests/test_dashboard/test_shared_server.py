@@ -56,11 +56,11 @@ def test_no_upload_name_or_content_reaches_the_page_as_markup(attack):
     assert app.bridge_kind == "file"
     assert_nothing_injected(app)
     app._upload.value = f"# frequency_hz, {attack}\n".encode()  # refused: its content is quoted in the message
-    assert "was not used" in app.status
+    assert "was not used" in app.upload_notes["modes"].object
     assert_nothing_injected(app)
     app._profile_upload.filename = f"{attack}.csv"
     app._profile_upload.value = f"x,h\n0,0\n1,{attack}\n".encode()
-    assert "line 3" in app.status
+    assert "line 3" in app.upload_notes["profile"].object
     assert_nothing_injected(app)
 
 
