@@ -63,6 +63,8 @@ def check_writable(path: str | os.PathLike, option: str) -> None:
     folder = path.parent
     if path.is_dir():
         raise ValueError(f"cannot write {option} {str(path)!r}: it is a folder; give a file's path")
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"cannot write {option} {str(path)!r}: {str(folder)!r} is not a folder (Not a directory)")
     if not folder.is_dir():
         raise ValueError(f"cannot write {option} {str(path)!r}: the folder {str(folder)!r} does not exist")
     if path.exists() and not path.is_file():

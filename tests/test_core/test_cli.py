@@ -88,7 +88,7 @@ def test_bad_input_is_one_clear_line_and_a_nonzero_exit(args, message):
 def test_unwritable_csv_is_a_clean_error_and_leaves_nothing(tmp_path):
     target = tmp_path / "missing" / "out.csv"
     code, _, err = run("run", "--csv", str(target))
-    assert code == 2 and f"cannot write {target}" in err and "Traceback" not in err
+    assert code == 2 and f"cannot write --csv {str(target)!r}" in err and "Traceback" not in err
     assert not target.parent.exists()
     a_file = tmp_path / "plain-file"
     a_file.write_text("")
@@ -149,7 +149,10 @@ def test_run_takes_a_vehicle_spans_and_roughness(capsys):
     args = ["run", "--vehicle", "two-axle", "--spans", "18,24,18", "--roughness", "B", "--seed", "4", "--json"]
     assert main(args) == 0
     summary = json.loads(capsys.readouterr().out)
-    expected = simulate(Case(vehicle="two-axle", spans=(18, 24, 18), span=60.0, roughness="B", seed=4))
+    # the truck as it is: its own mass, frequencies and damping (issue 22)
+    expected = simulate(Case(vehicle="two-axle", spans=(18, 24, 18), span=60.0, roughness="B", seed=4).with_own_vehicle())
+    assert summary["model"]["vehicle_scaling"] == pytest.approx(
+        {"mass_factor": 1.0, "frequency_factor": 1.0, "damping_factor": 1.0}, rel=1e-12)
     assert summary["std_error"] == pytest.approx(expected.std_error, rel=1e-12)
 
 
@@ -213,4 +216,5 @@ def test_own_vehicle_takes_the_models_own_values(capsys):
     own, case = five_axle(), Case()
     assert inputs["kappa"] == pytest.approx(total_mass(own) / (case.mass_per_length * case.span / 2), rel=1e-12)
     assert inputs["gamma"] == pytest.approx(bounce_mode(own).frequency / case.omega_1, rel=1e-12)
-    assert main(["sweep", "--own-vehicle"]) == 2
+    assert main(["sweep", "--vehicle", "five-axle", "--own-vehicle", "--gamma", "0.5,1"]) == 2
+    assert "--own-vehicle keeps the vehicle's own" in capsys.readouterr().err

@@ -92,11 +92,16 @@ def test_a_file_truck_runs_through_run_sweep_monte_carlo_and_report(tmp_path, ca
     assert "my truck" in html and "--vehicle-file truck.json" in html
 
 
-def test_a_file_vehicle_with_gamma_or_a_library_vehicle_is_refused(tmp_path, capsys):
+def test_a_file_vehicle_scales_only_to_what_is_given_and_refuses_a_library_vehicle(tmp_path, capsys):
     path = tmp_path / "truck.json"
     path.write_text(json.dumps(ISSUE_TRUCK))
-    assert main(["run", "--vehicle-file", str(path), "--gamma", "1.2"]) == 2
-    assert "--vehicle-file" in capsys.readouterr().err
+    assert main(["run", "--vehicle-file", str(path), "--gamma", "1.2", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["inputs"]["gamma"] == 1.2
+    scaling = summary["model"]["vehicle_scaling"]
+    assert scaling["mass_factor"] == pytest.approx(1, rel=1e-12) and scaling["frequency_factor"] != pytest.approx(1)
+    assert main(["run", "--vehicle-file", str(path), "--own-vehicle", "--gamma", "1.2"]) == 2
+    assert "--own-vehicle" in capsys.readouterr().err
     assert main(["run", "--vehicle-file", str(path), "--vehicle", "two-axle"]) == 2
 
 
