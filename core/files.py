@@ -167,8 +167,6 @@ def value_depth(value) -> int:
         if children is None:
             continue
         deepest = max(deepest, depth + 1)
-        if deepest > MAX_DEPTH:
-            return deepest
         stack.extend((child, depth + 1) for child in children)
     return deepest
 
