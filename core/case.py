@@ -273,8 +273,8 @@ class Case:
 
     @property
     def step_height(self) -> float:
-        """H_s = h_s y_st (m)."""
-        return self.bump * self.static_deflection
+        """H_s = h_s y_st (m), within ±0.2 m (a dip when negative)."""
+        return PARAMETERS["step_height"].check(self.bump * self.static_deflection, "step height H_s = h_s·y_st (m)")
 
     @property
     def rough(self) -> bool:
@@ -414,7 +414,7 @@ class Case:
         if self.measured_profile is not None:
             return self.measured_profile.profile(self.step_height)
         if self.roughness == "none" and self.tyre_patch == 0:
-            return Step(self.step_height) if self.bump > 0 else Smooth()
+            return Step(self.step_height) if self.bump != 0 else Smooth()
         length = self.span + self.vehicle_model().wheelbase
         return rough_profile(length, self.roughness, self.seed, step=self.step_height, tyre_patch=self.tyre_patch,
                              approach=self.approach)  # fmt: skip

@@ -56,10 +56,10 @@ def allowances(axles: int, effects=(), span: float | None = None) -> dict:
     effect's section, taking the expansion joints at the deck's ends (0 and ``span``)."""
     rows = [*aashto(), csa(axles)]
     for effect in effects:
-        if effect.kind == "acceleration" or span is None:
+        if effect.kind in ("acceleration", "deflection") or span is None:  # Δφ_fat amplifies internal forces
             continue
         distance = min(effect.x, span - effect.x)
-        rows.append(Allowance("EN 1991-2", "EN 1991-2:2003", "Annex B",
+        rows.append(Allowance("EN 1991-2", "EN 1991-2:2003", "4.6.1(6) and Fig. 4.7 (clause unverified here)",
                               f"{effect.label}: fatigue, section D = {distance:g} m from an expansion joint "
                               "at the deck's end", eurocode_fatigue(distance)))  # fmt: skip
     return {"note": NOTE, "allowances": [row.summary() for row in rows]}

@@ -36,6 +36,17 @@ SIGNS = {
     "reaction": "upward positive",
 }
 HISTORIES = ("coupled", "initial", "constant_force", "quasi_static")
+# The signed extremes' names: what the largest (max) and the smallest (min) value of each kind mean.
+EXTREMES = {
+    "deflection": ("downward", "upward"),
+    "moment": ("sagging", "hogging"),
+    "shear": ("positive", "negative"),
+    "acceleration": ("downward", "upward"),
+    "reaction": ("upward", "downward"),
+}
+# A quasi-static extreme below this share of the kind's largest static value along the deck is round-off
+# (a support's deflection of 1e-17 m), and a DAF over it would be a ratio of noise: it is None instead.
+SIGNIFICANT = 1e-6
 MAX_EFFECTS = 20
 _PIECES = 400  # quadrature cells along the deck for the modes' effects, 6 Gauss points each
 
@@ -124,6 +135,8 @@ class EffectHistory:
     constant_force : ndarray (n,), under constant moving forces (the static loads)
     quasi_static : ndarray (n,), the static effect of the static loads where they stand (α → 0)
     method : str, how it was computed: mode acceleration, or a modal sum of how many modes
+    reference : float, the largest static value of this kind anywhere on the deck under these loads (a bound,
+        from the influence lines); a quasi-static extreme below SIGNIFICANT of it has no DAF
     """
 
     effect: Effect
@@ -132,25 +145,43 @@ class EffectHistory:
     constant_force: np.ndarray
     quasi_static: np.ndarray
     method: str
+    reference: float = math.inf
 
     def peak(self, history: str) -> float:
         """max |history| over the crossing."""
         return float(np.max(np.abs(getattr(self, history))))
 
-    def daf(self, history: str = "coupled") -> float | None:
-        """Dynamic amplification factor: max |history| / max |quasi-static|; None where there is no static
-        effect (acceleration, or a section no static load reaches)."""
-        static = self.peak("quasi_static")
-        if self.effect.kind == "acceleration" or not static > 0:
+    def extreme(self, history: str, which: str) -> float:
+        """The largest (``which`` "max") or smallest ("min") value of ``history`` over the crossing, signed."""
+        values = getattr(self, history)
+        return float(np.max(values) if which == "max" else np.min(values))
+
+    def _significant(self, static: float) -> bool:
+        return self.effect.kind != "acceleration" and abs(static) > SIGNIFICANT * self.reference and static != 0
+
+    def daf(self, history: str = "coupled", which: str = "peak") -> float | None:
+        """Dynamic amplification factor of ``history``: max |·| / max |quasi-static| (``which`` "peak"), or the
+        signed extreme over the quasi-static one of the same sign ("max": the largest values, e.g. sagging;
+        "min": the smallest, e.g. hogging). None where the quasi-static extreme is insignificant (acceleration,
+        a support's deflection, a sign the static loads never give)."""
+        if which == "peak":
+            static = self.peak("quasi_static")
+            return self.peak(history) / static if self._significant(static) else None
+        static = self.extreme("quasi_static", which)
+        if not self._significant(static) or (static > 0) != (which == "max"):
             return None
-        return self.peak(history) / static
+        return self.extreme(history, which) / static
 
     def summary(self) -> dict:
         effect = self.effect
+        larger, smaller = EXTREMES[effect.kind]
         values = {"kind": effect.kind, "x_m": effect.x, "label": effect.label, "unit": effect.unit,
-                  "sign": SIGNS[effect.kind], "method": self.method}  # fmt: skip
+                  "sign": SIGNS[effect.kind], "max_is": larger, "min_is": smaller, "method": self.method}  # fmt: skip
         values.update({f"peak_{name}": self.peak(name) for name in HISTORIES})
+        values.update({f"{which}_{name}": self.extreme(name, which) for which in ("max", "min") for name in HISTORIES})
         values.update({f"daf_{name}": self.daf(name) for name in ("coupled", "initial", "constant_force")})
+        values.update({f"daf_{which}_{name}": self.daf(name, which) for which in ("max", "min")
+                       for name in ("coupled", "initial", "constant_force")})  # fmt: skip
         return values
 
 
@@ -276,7 +307,32 @@ class SectionEffect:
 
     def histories(self, positions, loads: dict, states: dict, static_loads, on=slice(None)) -> EffectHistory:
         each = self._one.histories(positions, loads, states, static_loads, on)
-        return EffectHistory(self.effect, method=self.method, **{name: values[0] for name, values in each.items()})
+        reference = influence_scale(self._one.bridge, self.effect.kind) * float(np.sum(np.abs(static_loads)))
+        return EffectHistory(self.effect, method=self.method, reference=reference,
+                             **{name: values[0] for name, values in each.items()})  # fmt: skip
+
+
+def influence_scale(bridge, kind: str) -> float:
+    """The largest |static effect| of ``kind`` that a unit load anywhere on ``bridge`` gives at any section
+    (its influence lines on a grid of 81 sections, the supports among them, and 401 load positions); kept on
+    the bridge. Times the vehicle's total load, it bounds the kind's quasi-static values along the deck."""
+    scales = bridge.__dict__.setdefault("_influence_scales", {})
+    if kind not in scales:
+        span = bridge.span
+        loads = np.linspace(0.0, span, 401)
+        sections = np.unique(np.concatenate([np.linspace(0.0, span, 81), bridge.supports]))
+        statics = bridge.statics
+        if kind == "acceleration":
+            scale = math.inf
+        elif statics is None:  # deflection by the modal flexibility
+            flexibility = bridge.shape(sections).T / (bridge.modal_masses * bridge.frequencies**2)
+            scale = float(np.max(np.abs(flexibility @ bridge.shape(loads))))
+        elif kind == "reaction":
+            scale = max(float(np.max(np.abs(statics.influence("reaction", x, loads)))) for x in statics.supports)
+        else:
+            scale = float(np.max(np.abs(statics.influence(kind, sections, loads))))
+        scales[kind] = scale
+    return scales[kind]
 
 
 class Replay:
@@ -351,12 +407,24 @@ class DeckEffects:
     def peak(self, kind: str, index: int, history: str = "coupled") -> float:
         return float(max(abs(self.highest[kind][history][index]), abs(self.lowest[kind][history][index])))
 
-    def daf(self, kind: str, index: int, history: str = "coupled") -> float | None:
-        """max |history| / max |quasi-static| at section ``index``; None for acceleration or no static effect."""
-        static = self.peak(kind, index, "quasi_static")
-        if kind == "acceleration" or not static > 0:
+    def daf(self, kind: str, index: int, history: str = "coupled", which: str = "peak") -> float | None:
+        """At section ``index``: max |history| / max |quasi-static| (``which`` "peak"), or the signed extreme over
+        the quasi-static one of the same sign ("max", "min"); None for acceleration, or where the quasi-static
+        extreme is below SIGNIFICANT of the largest along the deck."""
+        if kind == "acceleration":
             return None
-        return self.peak(kind, index, history) / static
+        largest = max(float(np.max(np.abs(self.highest[kind]["quasi_static"]))),
+                      float(np.max(np.abs(self.lowest[kind]["quasi_static"]))))  # fmt: skip
+        if which == "peak":
+            static, value = self.peak(kind, index, "quasi_static"), self.peak(kind, index, history)
+        else:
+            side = self.highest if which == "max" else self.lowest
+            static, value = float(side[kind]["quasi_static"][index]), float(side[kind][history][index])
+            if (static > 0) != (which == "max"):
+                return None
+        if not abs(static) > SIGNIFICANT * largest:
+            return None
+        return value / static
 
 
 def deck_effects(result, sections: int = ENVELOPE_SECTIONS) -> DeckEffects:

@@ -106,9 +106,10 @@ PARAMETERS = _table(
     Parameter("zeta_b", "ζ_b", "bridge damping ratio", "", 0.0, 1.0, high_open=True, studied=(0.01, 0.05),
               definition="all modes", option="--zeta-b", slider=(0.0, 0.1, 0.001),
               plain="how strongly the bridge damps its own vibration"),
-    Parameter("bump", "h_s", "step height at entry", "", 0.0, 100.0, studied=(0.0, 10.0),
+    # A step may be a dip (h_s < 0); its physical limit is in metres (step_height), checked where y_st is known.
+    Parameter("bump", "h_s", "step height at entry", "", -10_000.0, 10_000.0, studied=(0.0, 10.0),
               definition="H_s/y_st", option="--bump", slider=(0.0, 20.0, 0.1),
-              plain="the step at the bridge entry, in units of the static deflection"),
+              plain="the step at the bridge entry, in units of the static deflection (negative: a dip)"),
     # The reference bridge, in SI units.
     Parameter("span", "L", "span", "m", 1.0, 2000.0, option="--span"),
     Parameter("mass_per_length", "m", "mass per length", "kg/m", 10.0, 1.0e6, option="--mass-per-length"),
@@ -119,7 +120,7 @@ PARAMETERS = _table(
     Parameter("vehicle_mass", "m_v", "vehicle mass", "kg", 1.0, 1.0e7),
     Parameter("vehicle_frequency", "f_v", "body-bounce frequency", "Hz", 0.001, 500.0),
     Parameter("speed", "V", "speed", "m/s", 0.01, 150.0),
-    Parameter("step_height", "H_s", "step height at entry", "m", 0.0, 1.0),
+    Parameter("step_height", "H_s", "step height at entry", "m", -0.2, 0.2),  # a joint's rise (or dip) of 200 mm
     # How the crossing is modelled and solved.
     Parameter("modes", "", "bridge modes", "", 1, 20, option="--modes", integer=True),
     Parameter("seed", "", "roughness seed", "", 0, 2**32 - 1, option="--seed", integer=True),

@@ -9,8 +9,9 @@ from __future__ import annotations
 import math
 
 SPEED_LIMIT_KMH = 150.0
-# EN 1991-2:2003, 6.4.4 and Fig. 6.10: the band of first natural frequencies within which a
-# bridge's dynamic response is covered by the code's static allowance, for spans of 4 to 100 m.
+# EN 1991-2:2003, 6.4.4 and Fig. 6.10: the band of first natural frequencies of *railway* bridges within which
+# their dynamic response is covered by the static allowance, for spans of 4 to 100 m. No road-bridge band of the
+# kind was found to check here, so the warning uses it as a rough indicator of unit slips only, and says so.
 BAND_SPANS = (4.0, 100.0)
 
 
@@ -29,8 +30,9 @@ def bridge_frequency_warning(span: float, frequency: float) -> str | None:
     if band is None or band[0] <= frequency <= band[1]:
         return None
     lower, upper = band
-    text = (f"the first frequency f₁ = {frequency:.3g} Hz is outside the usual band for a {span:g} m span "
-            f"({lower:.3g}–{upper:.3g} Hz, EN 1991-2 Fig. 6.10)")  # fmt: skip
+    text = (f"the first frequency f₁ = {frequency:.3g} Hz is outside a rough indicator band for a {span:g} m span "
+            f"({lower:.3g}–{upper:.3g} Hz: EN 1991-2 Fig. 6.10's band for railway bridges, a guide to unit slips "
+            "here, not a limit for road bridges)")  # fmt: skip
     in_hertz = frequency / (2 * math.pi)
     if lower <= in_hertz <= upper:
         text += f"; if {frequency:.3g} is in rad/s, f₁ = {in_hertz:.3g} Hz"

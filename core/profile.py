@@ -18,6 +18,8 @@ import numpy as np
 
 from .validation import check_number
 
+MAX_STEP = 0.2  # m: a joint's rise or dip; beyond it a tyre does not ride a step, it hits a kerb
+
 
 @dataclass(frozen=True)
 class Smooth:
@@ -41,12 +43,12 @@ class Smooth:
 
 @dataclass(frozen=True)
 class Step:
-    """A level road that rises by ``height`` (m) at the bridge entry, x = 0."""
+    """A level road that rises by ``height`` (m) at the bridge entry, x = 0 (falls, for a negative one: a dip)."""
 
     height_m: float
 
     def __post_init__(self):
-        object.__setattr__(self, "height_m", check_number("step height", self.height_m, 0))
+        object.__setattr__(self, "height_m", check_number("step height", self.height_m, -MAX_STEP, MAX_STEP))
 
     def height(self, x: np.ndarray) -> np.ndarray:
         return np.where(np.asarray(x) >= 0, self.height_m, 0.0)
@@ -127,7 +129,7 @@ class Stepped:
     height_m: float
 
     def __post_init__(self):
-        object.__setattr__(self, "height_m", check_number("step height", self.height_m, 0))
+        object.__setattr__(self, "height_m", check_number("step height", self.height_m, -MAX_STEP, MAX_STEP))
 
     def height(self, x: np.ndarray) -> np.ndarray:
         return self.base.height(x) + np.where(np.asarray(x) >= 0, self.height_m, 0.0)

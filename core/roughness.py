@@ -117,7 +117,7 @@ def rough_profile(
     approach = check_number("approach", approach, 0)
     level = 0.0 if roughness == "none" else CLASSES[roughness]
     x, heights = iso_heights(length + approach, level, seed, tyre_patch=tyre_patch, **options)
-    step = check_number("step height", step, 0)
+    step = check_number("step height", step, -0.2, 0.2)
     if approach == 0:
         return Sampled(x, heights + step)
     return Stepped(Sampled(x - approach, heights), step)

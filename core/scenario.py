@@ -27,7 +27,7 @@ from pathlib import Path
 
 from .files import read_keyed
 from .parameters import PARAMETERS
-from .validation import check_number, known_keys
+from .validation import check_choice, check_number, known_keys
 from .modes_file import ModeTable, read_modes
 from .roughness import ProfileTable
 from .vehicle_file import VehicleSpec, spec_from_dict
@@ -55,6 +55,10 @@ class Scenario:
     gravity_m_per_s2 : g
     response_point_m : where deflections are measured (m from the entry); None for midspan of the
         longest span (or the modes file's own point)
+    effects, fatigue : tuple of str, the design effects (``KIND@X``) and the fatigue sections a run reports
+    realisations : int, Monte Carlo realisations over the roughness (seeds ``seed`` on), 1 for one crossing
+    method, tol : how the run is solved ("iterative" or "monolithic"; the iteration's tolerance, None for the
+        default)
     """
 
     span_m: float
@@ -78,6 +82,11 @@ class Scenario:
     measured_profile: ProfileTable | None = None
     gravity_m_per_s2: float = 9.81
     response_point_m: float | None = None
+    effects: tuple[str, ...] = ()
+    fatigue: tuple[str, ...] = ()
+    realisations: int = 1
+    method: str = "iterative"
+    tol: float | None = None
 
     def case(self):
         """The non-dimensional :class:`core.case.Case` of this scenario (validated there)."""
@@ -132,6 +141,10 @@ class Scenario:
                 "gravity_m_per_s2": self.gravity_m_per_s2}  # fmt: skip
         if self.response_point_m is not None:
             data["response_point_m"] = self.response_point_m
+        data.update({"effects": list(self.effects), "fatigue": list(self.fatigue), "realisations": self.realisations,
+                     "method": self.method})  # fmt: skip
+        if self.tol is not None:
+            data["tol"] = self.tol
         return data
 
     def to_json(self) -> str:
@@ -141,7 +154,9 @@ class Scenario:
         return _toml(self.to_dict())
 
 
-TOP_KEYS = ("bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m")
+TOP_KEYS = ("bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m", "effects", "fatigue",
+            "realisations", "method", "tol")  # fmt: skip
+METHODS = ("iterative", "monolithic")
 BRIDGE_KEYS = ("span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz", "damping", "modes",
                "modes_file")  # fmt: skip
 VEHICLE_KEYS = ("model", "mass_kg", "bounce_frequency_hz", "bounce_damping", "file")
@@ -194,7 +209,24 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         measured_profile=_profile(label, road["profile"]) if "profile" in road else None,
         gravity_m_per_s2=_number(label, "", data, "gravity_m_per_s2", 9.81),
         response_point_m=_number(label, "", data, "response_point_m", None),
+        effects=_labels(label, "effects", data.get("effects", [])),
+        fatigue=_labels(label, "fatigue", data.get("fatigue", [])),
+        realisations=_integer(label, "", data, "realisations", 1, PARAMETERS["realisations"]),
+        method=check_choice(f"{label}: method", _text(label, "method", data, "method", "iterative"), METHODS),
+        tol=_number(label, "", data, "tol", None),
     )
+
+
+def _labels(label: str, key: str, values) -> tuple[str, ...]:
+    """Effects ``KIND@X`` as listed in a scenario: each parsed, so that a bad one is refused by name."""
+    from .effects import parse_effects
+
+    if not isinstance(values, list) or not all(isinstance(value, str) for value in values):
+        raise ValueError(f"{label}: {key} must be a list of KIND@X, e.g. [\"moment@20\"]")
+    try:
+        return tuple(effect.label for effect in parse_effects(values))
+    except ValueError as error:
+        raise ValueError(f"{label}: {key}: {error}") from None
 
 
 def _profile(label: str, given) -> ProfileTable:

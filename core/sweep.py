@@ -362,9 +362,10 @@ def daf_column(effect) -> str:
     return f"{effect.label}_daf"
 
 
-def effect_columns(effect) -> tuple[str, str]:
-    """The sweep's columns of an effect: its coupled DAF and its peak |coupled| (SI)."""
-    return daf_column(effect), f"{effect.label}_peak"
+def effect_columns(effect) -> tuple[str, str, str, str]:
+    """The sweep's columns of an effect: its coupled DAF (of max |·|), its peak |coupled| (SI), and the DAFs of
+    its signed extremes (``_daf_max``: sagging, downward, positive; ``_daf_min``: hogging, upward, negative)."""
+    return daf_column(effect), f"{effect.label}_peak", f"{effect.label}_daf_max", f"{effect.label}_daf_min"
 
 
 def _empty_outputs(count: int, effects=()) -> dict[str, np.ndarray]:
@@ -398,9 +399,10 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
             outputs["window_passes"][chunk] = [solution.window_passes for solution in solved.solutions]
             results = solved.results() if effects else []
             for k, effect in enumerate(effects):
-                daf, peak = effect_columns(effect)
-                dafs = [result.effects[k].daf() for result in results]
-                outputs[daf][chunk] = [np.nan if value is None else value for value in dafs]
+                daf, peak, daf_max, daf_min = effect_columns(effect)
+                for column, which in ((daf, "peak"), (daf_max, "max"), (daf_min, "min")):
+                    dafs = [result.effects[k].daf("coupled", which) for result in results]
+                    outputs[column][chunk] = [np.nan if value is None else value for value in dafs]
                 outputs[peak][chunk] = [result.effects[k].peak("coupled") for result in results]
             done[chunk] = True
             if progress is not None:

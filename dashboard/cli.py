@@ -20,7 +20,7 @@ import numpy as np
 
 from core import __version__, compiled
 from core.case import Case
-from core.effects import Effect
+from core.effects import EXTREMES, SIGNS, Effect
 from core import files as from_files
 from core.files import write_atomically
 from core.guideline import THRESHOLD
@@ -179,13 +179,11 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(option, type=_number, default=None, help=f"{text} [default: {default:.6g}]")
     parser.add_argument("--modes", type=_integer, default=None,
                         help=f"number of bridge modes, 1–20 [default: {defaults.modes}]")  # fmt: skip
-    parser.add_argument("--method", choices=METHODS, default="iterative", help="coupling route [default: %(default)s]")
-    parser.add_argument(
-        "--tol",
-        type=_number,
-        default=DEFAULT_TOL,
-        help="iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: %(default)g]",
-    )
+    parser.add_argument("--method", choices=METHODS, default=None,
+                        help="coupling route [default: iterative, or the scenario's]")  # fmt: skip
+    parser.add_argument("--tol", type=_number, default=None,
+                        help=f"iteration tolerance, 0 < tol < 1; the paper used 0.02 [default: {DEFAULT_TOL:g}, or "
+                        "the scenario's]")  # fmt: skip
     parser.add_argument(
         "--update",
         choices=UPDATES,
@@ -201,8 +199,13 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         default=DEFAULT_MAX_ITERATIONS,
         help="iteration cap, 1–10000 [default: %(default)s]",
     )
-    _add_effect_option(parser, "the summary, --json and the report give its peaks and DAFs, and --csv its "
-                       "histories as KIND@X_coupled, _initial, _constant_force and _quasi_static (SI)")  # fmt: skip
+    _add_effect_option(parser, "the summary, --json and the report give its signed extremes and DAFs, and --csv "
+                       "its histories as KIND@X_coupled, _initial, _constant_force and _quasi_static (SI); with "
+                       "--scenario, added to the scenario's own")  # fmt: skip
+    parser.add_argument("--fatigue", type=_effect, action="append", default=[], metavar="KIND@X",
+                        help="fatigue at a section, repeatable (KIND: moment, shear, reaction or deflection): the "
+                        "rainflow cycles (ASTM E1049) of the coupled and quasi-static histories, their "
+                        "damage-equivalent ranges for S–N slopes m = 3 and 5, and the fatigue amplification")  # fmt: skip
 
 
 def check_options(args, names) -> None:
@@ -288,10 +291,37 @@ def case_from_args(args) -> Case:
         if given:
             raise ValueError(f"--scenario gives the whole case, so {given[0]} cannot be given with it (output "
                              "options such as --effect, --csv and --json can)")  # fmt: skip
-        return read_scenario(args.scenario).case()
+        scenario = read_scenario(args.scenario)
+        fill_run_options(args, scenario)
+        return scenario.case()
     refuse_disagreeing_spans(args)
     fill_defaults(args)
+    fill_run_options(args, None)
     return _case_from_options(args)
+
+
+def fill_run_options(args, scenario) -> None:
+    """The run's outputs and solver: the scenario's effects and fatigue sections with the command line's added,
+    and its method, tolerance and realisations unless the command line gives them."""
+    from core.effects import parse_effects
+
+    if scenario is not None:
+        args.effect = [*scenario.effects, *(e for e in args.effect if e not in scenario.effects)]
+        args.fatigue = [*scenario.fatigue, *(e for e in args.fatigue if e not in scenario.fatigue)]
+    args.method = args.method or (scenario.method if scenario is not None else "iterative")
+    if args.tol is None:
+        args.tol = scenario.tol if scenario is not None and scenario.tol is not None else DEFAULT_TOL
+    if getattr(args, "realisations", None) is None:
+        args.realisations = scenario.realisations if scenario is not None else 1
+    parse_effects([*args.effect, *args.fatigue])  # at most MAX_EFFECTS; repeats are named
+
+
+def scenario_of(case: Case, args) -> dict:
+    """The scenario that reproduces this run: the case, and its effects, fatigue, realisations and solver."""
+    scenario = case.scenario().replace(effects=tuple(args.effect), fatigue=tuple(getattr(args, "fatigue", ())),
+                                       realisations=getattr(args, "realisations", 1) or 1, method=args.method,
+                                       tol=args.tol)  # fmt: skip
+    return scenario.to_dict()
 
 
 def _case_from_options(args) -> Case:
@@ -370,6 +400,8 @@ def case_command(case: Case, args: dict) -> list[str]:
             words += ["--" + option.replace("_", "-"), str(args[option])]
     for effect in args.get("effect", ()):
         words += ["--effect", effect]
+    for effect in args.get("fatigue", ()):
+        words += ["--fatigue", effect]
     return words
 
 
@@ -422,7 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_case_options(run)
     run.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
-    run.add_argument("--realisations", type=_realisations, default=1, metavar="N",
+    run.add_argument("--realisations", type=_realisations, default=None, metavar="N",
                      help="Monte Carlo: N roughness realisations, seeds S…S+N−1; prints the distribution of σ_ε "
                      "and max|ε|, and --csv writes one row per realisation [default: %(default)s]")  # fmt: skip
     _add_cluster_options(run)
@@ -470,7 +502,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(no report is written).",
     )
     _add_case_options(report)
-    report.add_argument("--realisations", type=_realisations, default=1, metavar="N",
+    report.add_argument("--realisations", type=_realisations, default=None, metavar="N",
                         help="add a Monte Carlo section over N realisations [default: %(default)s]")  # fmt: skip
     _add_cluster_options(report)
     report.add_argument("--title", default="VBI Explorer report", help="report title (shown as text)")
@@ -571,7 +603,32 @@ def _percent(value: float) -> str:
     return f"{100 * value:.2f} %"
 
 
-def format_summary(result: Result) -> str:
+def fatigue_of(result: Result, args) -> list:
+    """The fatigue ranges of each --fatigue section, from the result's effect histories."""
+    from core.fatigue import fatigue_ranges
+
+    histories = {history.effect.label: history for history in result.effects}
+    return [fatigue_ranges(histories[label]) for label in getattr(args, "fatigue", ())]
+
+
+def format_fatigue(result: Result, fatigue: list) -> list[str]:
+    """One line per fatigue section: equivalent ranges for m = 3 and 5, amplification, and EN 1991-2's Δφ_fat."""
+    from core.codes import eurocode_fatigue
+
+    lines = []
+    span = result.crossing.bridge.span
+    for ranges in fatigue:
+        x = float(ranges.label.split("@")[1])
+        parts = [f"m = {m}: Δ_eq coupled {ranges.equivalent['coupled'][m]:.4g}, quasi-static "
+                 f"{ranges.equivalent['quasi_static'][m]:.4g}, amplification {daf_text(ranges.amplification(m))}"
+                 for m in (3, 5)]  # fmt: skip
+        lines.append(f"{'Fatigue' if not lines else '':11s}{ranges.label} (ranges in {ranges.unit}, one crossing, "
+                     f"rainflow): " + "; ".join(parts) + f"; EN 1991-2 Δφ_fat {eurocode_fatigue(min(x, span - x)):.2f} "
+                     "for comparison")  # fmt: skip
+    return lines
+
+
+def format_summary(result: Result, fatigue: list = ()) -> str:
     """A short human-readable report of a result."""
     case = result.case
     phys = case.physical()
@@ -606,7 +663,7 @@ def format_summary(result: Result) -> str:
     ]
     if not guide.applies:
         lines.append("Caveat     the guideline's conditions are not met: " + "; ".join(guide.caveats))
-    lines += format_wheel_loads(result) + format_effects(result)
+    lines += format_wheel_loads(result) + format_effects(result) + format_fatigue(result, fatigue)
     lines += [f"Warning    {text}" for text in result.warnings]
     return "\n".join(lines)
 
@@ -637,18 +694,29 @@ def format_effects(result: Result) -> list[str]:
     lines = []
     for history in result.effects:
         effect = history.effect
-        lines.append(
-            f"{'Effects' if not lines else '':11s}{effect.label} ({effect.unit}): peak coupled "
-            f"{history.peak('coupled'):.4g}, quasi-static {history.peak('quasi_static'):.4g}; DAF "
-            f"{daf_text(history.daf())} (initial loads {daf_text(history.daf('initial'))}, constant force "
-            f"{daf_text(history.daf('constant_force'))}); {history.method}"
-        )
+        lines.append(f"{'Effects' if not lines else '':11s}{effect.label} ({effect.unit}, {SIGNS[effect.kind]}"
+                     f"{where_on_the_deck(result, effect)}): {history.method}")  # fmt: skip
+        for which, name in zip(("max", "min"), EXTREMES[effect.kind], strict=True):
+            lines.append(
+                f"{'':11s}  {name:9s} {which} coupled {history.extreme('coupled', which):.4g}, quasi-static "
+                f"{history.extreme('quasi_static', which):.4g}; DAF {daf_text(history.daf('coupled', which))} "
+                f"(initial loads {daf_text(history.daf('initial', which))}, constant force "
+                f"{daf_text(history.daf('constant_force', which))})"
+            )
     comparison = result.code_comparison()
     if comparison is not None:
         lines.append(f"Codes      what design codes allow, {comparison['note']}:")
         lines += [f"{'':11s}{row['factor']:.2f}  {row['code']} {row['clause']}: {row['applies_to']}"
                   for row in comparison["allowances"]]  # fmt: skip
     return lines
+
+
+def where_on_the_deck(result: Result, effect) -> str:
+    """``; at the support at 25 m, just after it (25⁺)`` for a shear at a support; '' elsewhere."""
+    statics = result.crossing.bridge.statics
+    if effect.kind != "shear" or statics is None or statics.support_index(effect.x) is None:
+        return ""
+    return f"; at the support at {effect.x:g} m, the shear just after it ({effect.x:g}⁺, toward the exit)"
 
 
 def format_monte_carlo(study) -> str:
@@ -669,23 +737,24 @@ def format_monte_carlo(study) -> str:
     return "\n".join(lines)
 
 
-def _simulate(args) -> Result:
-    case = case_from_args(args)
+def _simulate(args, case: Case) -> Result:
+    effects = [*args.effect, *(label for label in args.fatigue if label not in args.effect)]
     return simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update,
-                    effects=args.effect)  # fmt: skip
+                    effects=effects)  # fmt: skip
 
 
 def _report(args) -> int:
     from .report import render_report, write_report  # Bokeh is needed here only
 
+    case = case_from_args(args)
     refuse_cluster_without_study(args)
-    result = _simulate(args)
+    result = _simulate(args, case)
     if not result.converged:
         print(f"vbi report: error: the coupling iteration {result.message}; no report written "
               "(try --method monolithic or a larger --max-iterations)", file=sys.stderr)  # fmt: skip
         return EXIT_NOT_CONVERGED
     solver = {name: getattr(args, name)
-              for name in ("method", "tol", "update", "max_iterations", "realisations", "effect")}  # fmt: skip
+              for name in ("method", "tol", "update", "max_iterations", "realisations", "effect", "fatigue")}  # fmt: skip
     command = report_command(result.case, solver, args.title, args.notes, str(args.out))
     studies = []
     if args.realisations > 1:
@@ -848,24 +917,25 @@ def refuse_cluster_without_study(args) -> None:
 
 
 def _run(args) -> int:
+    case = case_from_args(args)
     refuse_cluster_without_study(args)
     if args.realisations > 1:
-        return _monte_carlo(args)
-    result = _simulate(args)
+        return _monte_carlo(args, case)
+    result = _simulate(args, case)
     if args.csv is not None:
         write_csv(args.csv, result.histories())
     if args.json:
-        summary = {**result.summary(), "scenario": result.case.scenario().to_dict(), "version": __version__}
+        summary = {**result.summary(), "fatigue": [ranges.summary() for ranges in fatigue_of(result, args)],
+                   "scenario": scenario_of(result.case, args), "version": __version__}  # fmt: skip
         emit(json.dumps(summary, indent=2, ensure_ascii=False))
     else:
-        emit(format_summary(result))
+        emit(format_summary(result, fatigue_of(result, args)))
     return 0 if result.converged else EXIT_NOT_CONVERGED
 
 
-def _monte_carlo(args) -> int:
+def _monte_carlo(args, case: Case) -> int:
     from core.montecarlo import monte_carlo
 
-    case = case_from_args(args)
     if args.method != "iterative":
         raise ValueError("--realisations runs the iterative solve; drop --method monolithic")
     with study_client(args.workers, args.scheduler) as client:
@@ -878,7 +948,8 @@ def _monte_carlo(args) -> int:
         write_csv(args.csv, columns)
     if args.json:
         emit(json.dumps({"case": case_command(case, {}), **study.statistics(), "daf": study.daf_statistics(),
-                         "version": __version__}, indent=2, ensure_ascii=False))  # fmt: skip
+                         "scenario": scenario_of(case, args), "version": __version__}, indent=2,
+                        ensure_ascii=False))  # fmt: skip
     else:
         emit(format_monte_carlo(study))
     return 0 if study.converged.all() else EXIT_NOT_CONVERGED

@@ -37,7 +37,7 @@ def test_json_lists_every_effect_with_the_contract_keys(capsys):
 def test_summary_names_effects_dafs_wheel_loads_and_the_codes(capsys):
     assert main(["run", "--vehicle", "two-axle", *effect_words()]) == 0
     out = capsys.readouterr().out
-    assert "moment@20 (N·m): peak coupled" in out and "DAF" in out
+    assert "moment@20 (N·m, sagging positive)" in out and "hogging   min coupled" in out and "DAF" in out
     assert "axle 2: static" in out
     assert "for comparison, not a code check" in out
     assert "0.30)" in out  # CSA S6's two-axle DLA

@@ -18,7 +18,7 @@ BAD_CASES = [
     ("zeta_v", 1.0, r"zeta_v = 1 is out of range; expected a finite number >= 0 and < 1"),
     ("zeta_v", -0.01, r"zeta_v = -0.01 is out of range"),
     ("zeta_b", 1.5, r"zeta_b = 1.5 is out of range; expected a finite number >= 0 and < 1"),
-    ("bump", -1.0, r"bump = -1 is out of range; expected a finite number >= 0 and <= 100"),
+    ("bump", -20_000.0, r"bump = -20000 is out of range; expected a finite number >= -10000 and <= 10000"),
     ("bump", math.nan, r"bump = nan is not finite"),
     ("modes", 0, r"modes = 0 is out of range; expected an integer from 1 to 20"),
     ("modes", 2.5, r"modes = 2.5 is not an integer"),
