@@ -11,4 +11,4 @@ files, :mod:`dashboard.links` reads and writes links, :mod:`dashboard.layout` ar
 
 from pathlib import Path
 
-VEHICLE_ASSETS = Path(__file__).resolve().parents[1] / "assets" / "vehicles"  # published vehicle sets
+VEHICLE_ASSETS = Path(__file__).resolve().parent / "vehicles"  # published vehicle sets, package data

@@ -1,16 +1,11 @@
 """Entry point: ``panel serve dashboard/app.py`` (or ``vbi serve``)."""
 
-import sys
-from pathlib import Path
-
 import panel as pn
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # so that a plain checkout serves too
-
-from dashboard.explorer import Explorer  # noqa: E402
-from dashboard.plugin import install as install_plugin  # noqa: E402
-from dashboard.jobs import server_cache, server_pool  # noqa: E402
-from dashboard.serving import send_without_delay  # noqa: E402
+from dashboard.explorer import Explorer
+from dashboard.jobs import server_cache, server_pool
+from dashboard.plugin import install as install_plugin
+from dashboard.serving import send_without_delay
 
 pn.extension("echarts", sizing_mode="stretch_width", notifications=False)
 send_without_delay()

@@ -337,7 +337,27 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             if bridge:
                 self.bridge_preset = CHOOSE
 
-    @param.depends(*BRIDGE, *VEHICLE, "vehicle_model", "bridge_kind", "span_lengths", watch=True)
+    @param.depends("vehicle_model", watch=True)
+    def _vehicle_changed(self):
+        """Another vehicle: a truck (library or file) runs as it is, with its own mass, frequencies and damping;
+        the paper's sprung mass keeps the truck's physical values on screen, as before."""
+        if self._syncing:
+            return
+        if self.vehicle_model == "sdof":
+            self._physical_changed()
+            return
+        try:
+            own = self.case().with_own_vehicle()
+        except ValueError as error:
+            self._refuse(str(error))
+            return
+        physical = own.physical()
+        with self._synchronising():  # the truck's own values; then the case follows, at the speed and step on screen
+            self.param.update(vehicle_mass=physical["vehicle_mass_kg"] / 1000,
+                              vehicle_frequency=physical["vehicle_frequency_hz"], zeta_v=own.zeta_v)  # fmt: skip
+        self._physical_changed()
+
+    @param.depends(*BRIDGE, *VEHICLE, "bridge_kind", "span_lengths", watch=True)
     def _physical_changed(self):
         """A what-if in physical units, or another vehicle or bridge model: keep the truck (its mass, bounce
         frequency, speed and step), recompute the non-dimensional case."""

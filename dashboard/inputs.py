@@ -22,7 +22,7 @@ BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", 
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),
                    "vehicle_mass": (0.5, 5000.0), "vehicle_frequency": (0.05, 50.0), "speed": (0.5, 2000.0),
                    "step_height": (0.0, 2000.0)}  # fmt: skip
-# The published vehicle sets shipped in assets/vehicles, read once: they are the same for every session.
+# The published vehicle sets shipped in dashboard/vehicles, read once: they are the same for every session.
 PUBLISHED_VEHICLES = {path.stem: read_vehicle(path) for path in sorted(VEHICLE_ASSETS.glob("*.json"))}
 VEHICLE_CHOICES = {
     **{text: key for key, text in DESCRIPTIONS.items()},

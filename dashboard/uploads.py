@@ -68,7 +68,9 @@ class Uploads:
         setattr(self, store, taken)
         if getattr(self, picker) != choice:
             setattr(self, picker, choice)
-        elif picker in ("bridge_kind", "vehicle_model"):  # a new bridge or vehicle keeps the truck's physical values
+        elif picker == "vehicle_model":  # another file vehicle: as it is
+            self._vehicle_changed()
+        elif picker == "bridge_kind":  # a new bridge keeps the truck's physical values
             self._physical_changed()
         else:  # a new road keeps the case's
             self._nondimensional_changed()

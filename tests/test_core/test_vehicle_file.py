@@ -118,7 +118,7 @@ PUBLISHED = {  # ../shared/vehicles.md: VBI-2D's figures for its own sets (frequ
 def test_the_shipped_published_sets_give_their_published_frequencies_and_axle_loads(name):
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[2] / "assets" / "vehicles" / f"{name}.json"
+    path = Path(__file__).resolve().parents[2] / "dashboard" / "vehicles" / f"{name}.json"
     model = read_vehicle(path).model()
     frequencies, loads = PUBLISHED[name]
     half_digit = 0.05 if name.endswith("e01") else 0.005  # the E01 axle hop is published to 0.1 Hz

@@ -21,7 +21,11 @@ def app():
 def test_picking_a_vehicle_solves_it_and_draws_its_axles(app, kind, wheels):
     app.vehicle_model = kind
     assert app.result.case.vehicle == kind
-    assert app.result.std_error == pytest.approx(simulate(Case(vehicle=kind)).std_error, rel=1e-12)
+    expected = Case(vehicle=kind) if kind == "sdof" else Case(vehicle=kind).with_own_vehicle()  # a truck as it is
+    assert app.result.std_error == pytest.approx(simulate(expected).std_error, rel=1e-9)
+    if kind != "sdof":
+        scaling = app.result.case.vehicle_scaling()
+        assert scaling == pytest.approx({"mass_factor": 1, "frequency_factor": 1, "damping_factor": 1}, rel=1e-9)
     assert vehicle_svg(app.result.crossing.vehicle).count("<circle") == wheels
     assert f"{app.result.crossing.vehicle.weight / 1000:.1f} kN" in app._vehicle_text.object
     last = app.result.wheel_loads()[-1]
@@ -172,7 +176,7 @@ def test_a_link_to_a_model_that_cannot_be_rebuilt_falls_back_key_by_key(search, 
     assert (app.bridge_kind, app.roughness, app.span_lengths) == kept
 
 
-TRUCK = (Path(__file__).resolve().parents[2] / "assets" / "vehicles" / "vbi2d-two-axle-a01.json").read_bytes()
+TRUCK = (Path(__file__).resolve().parents[2] / "dashboard" / "vehicles" / "vbi2d-two-axle-a01.json").read_bytes()
 
 
 def test_an_uploaded_vehicle_file_is_solved_and_its_own_values_can_be_used(app):
@@ -215,10 +219,18 @@ def test_a_link_cannot_name_an_uploaded_vehicle_but_can_name_a_published_set():
 
 
 def test_another_vehicle_bridge_or_modes_file_keeps_the_truck(app):
-    # issue 10: 40 t / 80 km/h / 20 mm became 29.2 t / 30.3 km/h / 16.4 mm on such changes
+    # issue 10: 40 t / 80 km/h / 20 mm became 29.2 t / 30.3 km/h / 16.4 mm on such changes; issue 22: another
+    # vehicle runs as it is (its own mass), at the same speed over the same step
+    from core.vehicles import five_axle, total_mass
+
     app.param.update(vehicle_mass=40.0, speed=80.0, step_height=20.0)
-    changes = [dict(vehicle_model="five-axle"), dict(bridge_kind="continuous"), dict(span_lengths="25,32,25"),
-               dict(vehicle_model="vbi2d-two-axle-a01")]  # fmt: skip
+    app.vehicle_model = "five-axle"
+    own = total_mass(five_axle())
+    case = app.result.case
+    assert app.status == "" and case.vehicle_scaling()["mass_factor"] == pytest.approx(1, rel=1e-9)
+    assert (case.vehicle_mass, 3.6 * case.speed, case.step_height) == pytest.approx((own, 80, 0.020))
+    app.vehicle_mass = 40.0
+    changes = [dict(bridge_kind="continuous"), dict(span_lengths="25,32,25")]
     for change in changes:
         app.param.update(change)
         case = app.result.case

@@ -142,7 +142,7 @@ def test_picking_a_vehicle_redraws_the_plot_the_gauge_and_the_schematic(served_a
     picker = page.locator("select", has=page.locator("option", has_text="five-axle"))
     picker.select_option(label=DESCRIPTIONS["five-axle"])
     wait_until_changed(page, before)
-    wait_for_gauge(page, sigma_percent(Case(vehicle="five-axle")))
+    wait_for_gauge(page, sigma_percent(Case(vehicle="five-axle").with_own_vehicle()))  # as it is (issue 22)
     page.wait_for_function("() => window.location.search.includes('vehicle_model=five-axle')", timeout=20_000)
     expect(page.locator("svg[aria-label='five-axle articulated truck'] circle")).to_have_count(5)
     assert page.console_errors == [] and off_machine(page.requests) == []
@@ -200,10 +200,10 @@ def test_an_uploaded_vehicle_file_is_solved_and_drawn(served_app, watched_page):
     wait_for_gauge(page, sigma_percent(Case()))
     before = state(page)["fingerprint"]
     open_tab(page, "Model")
-    truck = Path(__file__).resolve().parents[2] / "assets" / "vehicles" / "vbi2d-five-axle.json"
+    truck = Path(__file__).resolve().parents[2] / "dashboard" / "vehicles" / "vbi2d-five-axle.json"
     page.locator("input[type=file][accept='.json,.toml']").set_input_files(str(truck))
     expect(page.locator("body")).to_contain_text("the vehicle is VBI-2D five-axle articulated truck", timeout=30_000)
     wait_until_changed(page, before)
-    wait_for_gauge(page, sigma_percent(Case(vehicle_file=read_vehicle(truck))))
+    wait_for_gauge(page, sigma_percent(Case(vehicle_file=read_vehicle(truck)).with_own_vehicle()))
     assert page.locator("svg[aria-label='VBI-2D five-axle articulated truck'] circle").count() == 5
     assert off_machine(page.requests) == [] and page.console_errors == []
