@@ -7,7 +7,8 @@ each wheel, the mode shapes and their rates under each wheel, the uncoupled moda
 8·(128·wheels + 40) for GMRES's Krylov vectors and what each pass leaves (core.coupling.KRYLOV_VECTORS
 of them) and the march's window vectors, or 480·wheels for the Anderson history, and for the monolithic
 route 24·states for its state history and 32 MB for a chunk of steps' stage shapes and their
-temporaries; and, once, 96·(2·vehicle dofs)² for the vehicle's model (a vehicle file has at most 24 axles). The coefficients were checked against peak RSS measured on every route
+temporaries; and, once, 96·(2·vehicle dofs)² for the vehicle's model (a vehicle file has at most 24 axles).
+The coefficients were checked against peak RSS measured on every route
 (tests/test_core/test_memory_bound.py); the estimate covers the worst case, every Krylov vector used.
 """
 

@@ -389,7 +389,8 @@ class Case:
             return None
         own = self._unscaled_vehicle()
         mode = bounce_mode(own)
-        damping = self.zeta_v / mode.damping_ratio if mode.damping_ratio > 0 else (1.0 if self.zeta_v == 0 else math.inf)
+        undamped = 1.0 if self.zeta_v == 0 else math.inf
+        damping = self.zeta_v / mode.damping_ratio if mode.damping_ratio > 0 else undamped
         return {"mass_factor": self.vehicle_mass / total_mass(own), "frequency_factor": self.omega_v / mode.frequency,
                 "damping_factor": damping}  # fmt: skip
 

@@ -17,12 +17,12 @@ import os
 import re
 import stat
 import tempfile
+import tomllib
 from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
 import numpy as np
-import tomllib
 
 MAX_DEPTH = 64  # levels of nesting in a JSON or TOML file: the deepest schema needs 5
 MAX_FIELD_CHARS = 100  # characters in one CSV cell: a number in any notation fits in 30

@@ -11,6 +11,7 @@ range and step, a presentation choice inside the accepted range.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .validation import check_integer, check_number
@@ -34,6 +35,8 @@ class Parameter:
     integer : bool
     slider : (low, high, step) or None, the dashboard's slider
     plain : str, what it means in plain words, for a student audience
+    slips : tuple of (unit, factor to SI), the unit slips that a value out of range is checked against, so that
+        the refusal can say "did you mean 14 t/m = 14000 kg/m?"
     """
 
     name: str
@@ -50,13 +53,28 @@ class Parameter:
     integer: bool = False
     slider: tuple[float, float, float] | None = None
     plain: str = ""
+    slips: tuple = ()
 
     def check(self, value, name: str | None = None):
-        """``value`` as a float (or int), or ValueError naming ``name`` (default: the field), value and range."""
+        """``value`` as a float (or int), or ValueError naming ``name`` (default: the field), value and range,
+        and the unit slip that would explain a value out of range."""
         name = name or self.name
         if self.integer:
             return check_integer(name, value, int(self.low), int(self.high))
-        return check_number(name, value, self.low, self.high, low_open=self.low_open, high_open=self.high_open)
+        try:
+            return check_number(name, value, self.low, self.high, low_open=self.low_open, high_open=self.high_open)
+        except ValueError as error:
+            raise ValueError(f"{error}{self.slip_hint(value)}") from None
+
+    def slip_hint(self, value) -> str:
+        """`` (did you mean 14 t/m = 14000 kg/m?)`` when a unit slip brings ``value`` into range, else ''."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            return ""
+        for unit, factor in self.slips:
+            converted = value * factor
+            if (self.low is None or converted > self.low) and (self.high is None or converted < self.high):
+                return f" (did you mean {value:g} {unit} = {converted:g} {self.unit}?)"
+        return ""
 
     @property
     def accepted(self) -> str:
@@ -111,15 +129,19 @@ PARAMETERS = _table(
               definition="H_s/y_st", option="--bump", slider=(0.0, 20.0, 0.1),
               plain="the step at the bridge entry, in units of the static deflection (negative: a dip)"),
     # The reference bridge, in SI units.
-    Parameter("span", "L", "span", "m", 1.0, 2000.0, option="--span"),
-    Parameter("mass_per_length", "m", "mass per length", "kg/m", 10.0, 1.0e6, option="--mass-per-length"),
+    Parameter("span", "L", "span", "m", 1.0, 2000.0, option="--span", slips=(("mm", 1e-3),)),
+    # A light footbridge weighs some hundreds of kg/m: a value below 100 is a slip (t/m, most likely)
+    Parameter("mass_per_length", "m", "mass per length", "kg/m", 100.0, 1.0e6, option="--mass-per-length",
+              slips=(("t/m", 1000.0),)),
     Parameter("omega_1", "ω₁", "first natural frequency", "rad/s", 0.01, 1000.0, option="--bridge-frequency"),
     Parameter("gravity", "g", "gravity", "m/s²", 1.0, 25.0),  # the Moon's 1.6 to Jupiter's 24.8
     # Physical inputs of Case.from_physical.
-    Parameter("bridge_frequency", "f₁", "first natural frequency", "Hz", 0.01, 150.0, option="--bridge-frequency"),
+    Parameter("bridge_frequency", "f₁", "first natural frequency", "Hz", 0.01, 150.0, option="--bridge-frequency",
+              slips=(("rad/s", 1 / (2 * math.pi)),)),
     Parameter("vehicle_mass", "m_v", "vehicle mass", "kg", 1.0, 1.0e7),
-    Parameter("vehicle_frequency", "f_v", "body-bounce frequency", "Hz", 0.001, 500.0),
-    Parameter("speed", "V", "speed", "m/s", 0.01, 150.0),
+    Parameter("vehicle_frequency", "f_v", "body-bounce frequency", "Hz", 0.001, 500.0,
+              slips=(("rad/s", 1 / (2 * math.pi)),)),
+    Parameter("speed", "V", "speed", "m/s", 0.01, 150.0, slips=(("km/h", 1 / 3.6),)),
     Parameter("step_height", "H_s", "step height at entry", "m", -0.2, 0.2),  # a joint's rise (or dip) of 200 mm
     # How the crossing is modelled and solved.
     Parameter("modes", "", "bridge modes", "", 1, 20, option="--modes", integer=True),

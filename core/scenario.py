@@ -26,10 +26,10 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from .files import read_keyed
-from .parameters import PARAMETERS
-from .validation import check_choice, check_number, known_keys
 from .modes_file import ModeTable, read_modes
+from .parameters import PARAMETERS
 from .roughness import ProfileTable
+from .validation import check_choice, check_number, known_keys
 from .vehicle_file import VehicleSpec, spec_from_dict
 
 MAX_BYTES = 10_000_000

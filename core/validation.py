@@ -31,7 +31,8 @@ def check_number(
 ) -> float:
     """Return ``value`` as a float, or raise if it is not a finite number in range."""
     if type(value) is not float and (isinstance(value, bool) or not isinstance(value, Real)):  # floats skip the ABC
-        raise ValueError(f"{name} = {_shown(value)} is not a number; expected {_describe(low, high, low_open, high_open)}")
+        expected = _describe(low, high, low_open, high_open)
+        raise ValueError(f"{name} = {_shown(value)} is not a number; expected {expected}")
     try:
         value = float(value)
     except OverflowError:  # an integer beyond any float

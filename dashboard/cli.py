@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from core import __version__, compiled
+from core import files as from_files
 from core.case import Case
 from core.effects import EXTREMES, SIGNS, Effect
-from core import files as from_files
 from core.files import write_atomically
 from core.guideline import THRESHOLD
 from core.modes_file import read_modes
@@ -33,7 +33,7 @@ from core.simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, METHODS, UPDATES,
 from core.vehicle_file import library_spec, read_vehicle
 from core.vehicles import VEHICLES
 from dashboard.cluster import study_client
-from dashboard.text import daf_text
+from dashboard.text import daf_text, scaling_words
 
 EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
 CASE_FIELDS = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
@@ -205,7 +205,8 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fatigue", type=_effect, action="append", default=[], metavar="KIND@X",
                         help="fatigue at a section, repeatable (KIND: moment, shear, reaction or deflection): the "
                         "rainflow cycles (ASTM E1049) of the coupled and quasi-static histories, their "
-                        "damage-equivalent ranges for S–N slopes m = 3 and 5, and the fatigue amplification")  # fmt: skip
+                        "damage-equivalent ranges for S–N slopes m = 3 and 5, and the fatigue "
+                        "amplification")  # fmt: skip
 
 
 def check_options(args, names) -> None:
@@ -313,7 +314,9 @@ def fill_run_options(args, scenario) -> None:
         args.tol = scenario.tol if scenario is not None and scenario.tol is not None else DEFAULT_TOL
     if getattr(args, "realisations", None) is None:
         args.realisations = scenario.realisations if scenario is not None else 1
-    parse_effects([*args.effect, *args.fatigue])  # at most MAX_EFFECTS; repeats are named
+    parse_effects(args.effect)  # at most MAX_EFFECTS of each; repeats are named
+    parse_effects(args.fatigue)
+    parse_effects([*args.effect, *(label for label in args.fatigue if label not in args.effect)])
 
 
 def scenario_of(case: Case, args) -> dict:
@@ -653,7 +656,7 @@ def format_summary(result: Result, fatigue: list = ()) -> str:
             if case.beyond_paper
             else []
         ),
-        *([f"Vehicle    {scaling_text(case)}"] if case.vehicle != "sdof" else []),
+        *([f"Vehicle    {scaling_words(case)}"] if case.vehicle != "sdof" else []),
         f"Error      σ_ε = {_percent(result.std_error)}, max|ε| = {_percent(result.max_error)}",
         f"Verdict    interaction is {verdict} (σ_ε {comparison} {_percent(THRESHOLD)})",
         f"Guideline  the paper's guideline says {guide_says} ({guide.reason}); it {agreement}",
@@ -666,19 +669,6 @@ def format_summary(result: Result, fatigue: list = ()) -> str:
     lines += format_wheel_loads(result) + format_effects(result) + format_fatigue(result, fatigue)
     lines += [f"Warning    {text}" for text in result.warnings]
     return "\n".join(lines)
-
-
-def scaling_text(case: Case) -> str:
-    """What was scaled of a truck, in words: "as it is", or its factors."""
-    factors = case.vehicle_scaling()
-    changed = [f"{what} ×{factors[key]:.4g}" for key, what in
-               (("mass_factor", "mass"), ("frequency_factor", "bounce frequency"), ("damping_factor", "damping"))
-               if not math.isclose(factors[key], 1.0, rel_tol=1e-6)]  # fmt: skip
-    if not changed:
-        return "as it is: its own masses, frequencies and damping"
-    kept = "; stiffnesses and dampers scale with the mass, so its frequencies and damping ratios are kept"
-    return "scaled from its own model: " + ", ".join(changed) + (kept if len(changed) == 1 and "mass" in changed[0]
-                                                                  else "")  # fmt: skip
 
 
 def format_wheel_loads(result: Result) -> list[str]:
@@ -754,7 +744,8 @@ def _report(args) -> int:
               "(try --method monolithic or a larger --max-iterations)", file=sys.stderr)  # fmt: skip
         return EXIT_NOT_CONVERGED
     solver = {name: getattr(args, name)
-              for name in ("method", "tol", "update", "max_iterations", "realisations", "effect", "fatigue")}  # fmt: skip
+              for name in ("method", "tol", "update", "max_iterations", "realisations", "effect",
+                           "fatigue")}  # fmt: skip
     command = report_command(result.case, solver, args.title, args.notes, str(args.out))
     studies = []
     if args.realisations > 1:

@@ -13,7 +13,7 @@ from bokeh import events
 from bokeh.models import ColumnDataSource, DataRange1d, HoverTool, Range1d, Span
 
 from core.codes import allowances
-from core.effects import Effect
+from core.effects import EXTREMES, Effect
 
 from .live import COLORS, FONTS, _figure, _legend, _style
 from .text import daf_text
@@ -86,19 +86,24 @@ def table(deck, x: float, result) -> str:
 
 
 def requested_table(result) -> str:
-    """HTML: the effects asked for by name (``simulate(..., effects=)``, ``--effect``), exactly at their sections."""
+    """HTML: the effects asked for by name (``simulate(..., effects=)``, ``--effect``), exactly at their sections,
+    their signed extremes on two rows (sagging and hogging, positive and negative, …), each with its DAF."""
     if not result.effects:
         return ""
     rows = []
     for history in result.effects:
         factor, unit = UNITS[history.effect.kind]
-        cells = [f"{history.peak(name) * factor:.4g}" for name in ("coupled", "initial", "constant_force",
-                                                                     "quasi_static")]  # fmt: skip
-        cells += [daf_text(history.daf(name)) for name in ("coupled", "initial", "constant_force")]
-        rows.append(f"<tr><td>{html.escape(history.effect.label)} ({unit})</td>"
-                    + "".join(f"<td>{cell}</td>" for cell in cells) + f"<td>{html.escape(history.method)}</td></tr>")
-    return ('<table class="vbi-requested"><caption>The effects asked for</caption><thead><tr><th>effect</th>'
-            "<th>peak coupled</th><th>peak initial loads</th><th>peak constant force</th><th>peak quasi-static</th>"
+        for which, name in zip(("max", "min"), EXTREMES[history.effect.kind], strict=True):
+            cells = [f"{history.extreme(part, which) * factor:.4g}" for part in ("coupled", "initial", "constant_force",
+                                                                                  "quasi_static")]  # fmt: skip
+            cells += [daf_text(history.daf(part, which)) for part in ("coupled", "initial", "constant_force")]
+            rows.append(f"<tr><td>{html.escape(history.effect.label)} ({unit}), {name} ({which})</td>"
+                        + "".join(f"<td>{cell}</td>" for cell in cells)
+                        + f"<td>{html.escape(history.method)}</td></tr>")  # fmt: skip
+    return ('<table class="vbi-requested"><caption>The effects asked for: signed extremes over the crossing '
+            "(sign conventions: deflection and acceleration downward positive, moment sagging positive, shear "
+            "V = dM/dx, reactions upward positive)</caption><thead><tr><th>effect</th>"
+            "<th>coupled</th><th>initial loads</th><th>constant force</th><th>quasi-static</th>"
             "<th>DAF coupled</th><th>DAF initial</th><th>DAF constant force</th><th>method</th></tr></thead>"
             f"<tbody>{''.join(rows)}</tbody></table>")
 

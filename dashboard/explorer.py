@@ -43,7 +43,6 @@ from .inputs import (
     MODEL,
     NONDIMENSIONAL,
     PHYSICAL_RANGES,
-    physical_range,
     PUBLISHED_VEHICLES,
     SOLVER,
     TOLERANCES,
@@ -54,6 +53,7 @@ from .inputs import (
     linkable_road,
     linkable_spans,
     linkable_vehicle,
+    physical_range,
     span_shares,
 )
 from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache, lane_for

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import html
 import re
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import holoviews as hv
 import numpy as np
@@ -27,7 +27,7 @@ from core.files import write_atomically
 
 from . import live, plots
 from .effects_view import envelope_figures, monte_carlo_table, requested_table, table
-from .text import bold_to_html
+from .text import bold_to_html, scaling_words
 from .verdict import verdict
 
 RESOURCES = Resources(mode="inline")  # BokehJS inlined; the bundler drops the parts nothing here uses
@@ -56,7 +56,8 @@ crossing a window at a time and then checking the whole of it, and the report's 
 which update gave the result. The
 <b>monolithic</b> route integrates all the coupled equations at once with the fourth-order
 Gauss–Legendre method. The error of ignoring interaction is
-ε(t) = (y − y<sub>in</sub>) / y<sub>st</sub> at midspan over the crossing, where y<sub>in</sub> is the
+ε(t) = (y − y<sub>in</sub>) / y<sub>st</sub> at the response point (midspan of the longest span unless
+chosen) over the crossing, where y<sub>in</sub> is the
 response to the wheel loads the vehicle would exert on a rigid road. Interaction is deemed important when
 its standard deviation σ<sub>ε</sub> exceeds 5 %.</p>
 """
@@ -167,7 +168,7 @@ def render_report(
     resources = inline_resources(list(models.values()))
     script, divs = components(models)
     kind, verdict_markdown = verdict(result)
-    now = now or datetime.now(timezone.utc)
+    now = now or datetime.now(UTC)
     physical = case.physical()
     physical_rows = {
         "span L (m)": physical["span_m"],
@@ -184,6 +185,9 @@ def render_report(
         "bridge model": result.crossing.bridge.name,
         "road": case.road,
         "response point x (m)": result.crossing.response_point,
+        "flexural rigidity EI (N·m²)": (result.crossing.bridge.statics.flexural_rigidity
+                                        if result.crossing.bridge.statics is not None else "— (modes from a file)"),
+        "vehicle": scaling_words(case),
     }
     nondimensional_rows = {
         "speed parameter α": case.alpha, "frequency ratio γ": case.gamma, "mass ratio κ": case.kappa,
@@ -200,6 +204,15 @@ def render_report(
         "time samples": len(result.t),
         "time step (s)": float(result.t[1] - result.t[0]),
     }
+    bridge = result.crossing.bridge
+    mode_rows = "".join(f"<tr><td>{n + 1}</td><td>{omega / (2 * np.pi):.4g}</td><td>{zeta:.4g}</td></tr>"
+                        for n, (omega, zeta) in enumerate(zip(bridge.frequencies, bridge.damping, strict=True)))
+    modes_html = ('<table class="vbi-modes"><caption>The bridge\'s modes</caption><thead><tr><th>mode</th>'
+                  f"<th>frequency (Hz)</th><th>damping ratio</th></tr></thead><tbody>{mode_rows}</tbody></table>")
+    point = result.crossing.response_point
+    where = f"x = {point:.4g} m" + (" (midspan)" if abs(point - bridge.span / 2) < 1e-9 * bridge.span else "")
+    scenario = case.scenario().replace(effects=tuple(history.effect.label for history in result.effects),
+                                       method=result.method, tol=result.tol)  # fmt: skip
     verdict_html = bold_to_html(verdict_markdown)
     sigma, biggest = 100 * result.std_error, 100 * result.max_error
     notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
@@ -236,7 +249,8 @@ def render_report(
 <h2>Inputs</h2>
 <table><caption>Non-dimensional</caption>{_rows(nondimensional_rows)}</table>
 <table><caption>Physical (SI)</caption>{_rows(physical_rows)}</table>
-<h2>Midspan deflection</h2>
+{modes_html}
+<h2>Deflection at the response point, {html.escape(where)}</h2>
 <p>Drawn downward, as in the paper: under constant moving forces, under the initial wheel loads (the vehicle
 on a rigid road) and with the coupled vehicle.</p>
 {divs["deflection"]}
@@ -245,9 +259,11 @@ on a rigid road) and with the coupled vehicle.</p>
 <h2>Wheel load</h2>
 {divs["loads"]}
 <h2>Design effects</h2>
-<p>Moment, shear, deflection and acceleration along the deck, and the reactions, for this crossing. Each DAF is
-the largest |effect| over the crossing divided by the largest |quasi-static effect| (the static loads where
-they stand). The codes' allowances are listed for comparison only: this is not a code check.</p>
+<p>Moment, shear, deflection and acceleration along the deck, and the reactions, for this crossing. The effects
+asked for are given by their signed extremes (sagging and hogging apart), each DAF being that extreme over the
+quasi-static one of the same sign (the static loads where they stand); along the deck, a DAF is the largest
+|effect| over the largest |quasi-static effect|. A DAF is blank where its quasi-static extreme is round-off (a
+support's deflection). The codes' allowances are listed for comparison only: this is not a code check.</p>
 {effects_html}
 <h3>Envelopes along the deck</h3>
 {envelope_html}
@@ -265,7 +281,7 @@ they stand). The codes' allowances are listed for comparison only: this is not a
 <h2>Reproduce this report</h2>
 <pre id="command">{html.escape(command)}</pre>
 <p>The scenario, in physical units; saved as a file, <code>vbi run --scenario FILE</code> solves it again.</p>
-<pre id="scenario">{html.escape(result.case.scenario().to_json())}</pre>
+<pre id="scenario">{html.escape(scenario.to_json())}</pre>
 </body>
 </html>
 """)

@@ -70,3 +70,20 @@ PRESENT_CSS = """
               --type-ramp-minus-1-font-size: 16 !important; --vbi-hint-size: 18px; --vbi-notice-size: 20px; }
 body { font-size: 18px; }
 """
+
+
+def scaling_words(case) -> str:
+    """What was scaled of the case's vehicle, in words: "as it is", its factors, or the paper's sprung mass."""
+    import math
+
+    factors = case.vehicle_scaling()
+    if factors is None:
+        return "the paper's sprung mass"
+    changed = [f"{what} ×{factors[key]:.4g}" for key, what in
+               (("mass_factor", "mass"), ("frequency_factor", "bounce frequency"), ("damping_factor", "damping"))
+               if not math.isclose(factors[key], 1.0, rel_tol=1e-6)]  # fmt: skip
+    if not changed:
+        return "as it is: its own masses, frequencies and damping"
+    kept = "; stiffnesses and dampers scale with the mass, so its frequencies and damping ratios are kept"
+    return "scaled from its own model: " + ", ".join(changed) + (kept if changed[0].startswith("mass") and
+                                                                 len(changed) == 1 else "")  # fmt: skip

@@ -151,7 +151,8 @@ def test_run_takes_a_vehicle_spans_and_roughness(capsys):
     assert main(args) == 0
     summary = json.loads(capsys.readouterr().out)
     # the truck as it is: its own mass, frequencies and damping (issue 22)
-    expected = simulate(Case(vehicle="two-axle", spans=(18, 24, 18), span=60.0, roughness="B", seed=4).with_own_vehicle())
+    case = Case(vehicle="two-axle", spans=(18, 24, 18), span=60.0, roughness="B", seed=4)
+    expected = simulate(case.with_own_vehicle())
     assert summary["model"]["vehicle_scaling"] == pytest.approx(
         {"mass_factor": 1.0, "frequency_factor": 1.0, "damping_factor": 1.0}, rel=1e-12)
     assert summary["std_error"] == pytest.approx(expected.std_error, rel=1e-12)

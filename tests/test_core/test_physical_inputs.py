@@ -88,7 +88,8 @@ def test_a_frequency_in_rad_per_s_is_warned_with_the_hint():
     typed = 2 * math.pi * 4.0  # 4 Hz, typed in rad/s
     case = Case(span=32, omega_1=2 * math.pi * typed)
     (warning,) = [text for text in case_warnings(case) if "first frequency" in text]
-    assert "outside a rough indicator band" in warning and "railway" in warning and "if 25.1 is in rad/s, f₁ = 4 Hz" in warning
+    assert "outside a rough indicator band" in warning and "railway" in warning
+    assert "if 25.1 is in rad/s, f₁ = 4 Hz" in warning
     assert case_warnings(Case(span=32, omega_1=2 * math.pi * 4.0)) == ()
     assert any("Plausibility" in text for text in simulate(case).warnings)
 

@@ -125,7 +125,8 @@ def test_an_uploaded_road_profile_is_the_road(app):
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
     assert "measured profile (measured-profile.csv)" in app.report_html()
     app._profile_upload.value = b"x,h\n0,0\n5,oops\n"
-    assert "line 3" in app.upload_notes["profile"].object and app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
+    assert "line 3" in app.upload_notes["profile"].object
+    assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
 
 
 def test_a_rough_approach_and_the_tyre_patch_are_applied_and_carried_by_the_link():

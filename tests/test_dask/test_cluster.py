@@ -38,7 +38,7 @@ def assert_same_rows(one: list[dict], other: list[dict]) -> None:
             if value in ("true", "false") or name in ("iterations", "window_passes", "converged"):
                 assert value == second[name]
             else:
-                assert float(second[name]) == pytest.approx(float(value), rel=1e-12, abs=1e-15), name
+                assert float(second[name]) == pytest.approx(float(value), rel=1e-12, abs=1e-15, nan_ok=True), name
 
 
 SWEEP = ["sweep", "--alpha", "0.05,0.1,0.15,0.2", "--gamma", "0.25:2.0:36", "--effect", "moment@20"]
