@@ -43,16 +43,18 @@ def table(deck, x: float, result) -> str:
     index = deck.nearest(x)
     section = float(deck.sections[index])
     rows = []
-    for kind in deck.kinds:
+    for kind in deck.kinds:  # the signed extremes apart: sagging and hogging, positive and negative shear, …
         factor, unit = UNITS[kind]
-        peaks = [deck.peak(kind, index, name) * factor for name in ("coupled", "quasi_static")]
-        rows.append((f"{kind} ({unit})", peaks, [deck.daf(kind, index, name)
-                                                 for name in ("coupled", "initial", "constant_force")]))  # fmt: skip
+        for which, name in zip(("max", "min"), EXTREMES[kind], strict=True):
+            side = deck.highest if which == "max" else deck.lowest
+            values = [float(side[kind][part][index]) * factor for part in ("coupled", "quasi_static")]
+            rows.append((f"{kind}, {name} ({unit})", values, [deck.daf(kind, index, part, which)
+                                                              for part in ("coupled", "initial", "constant_force")]))
     for history in deck.reactions:
         factor, unit = UNITS["reaction"]
-        rows.append((f"reaction at {history.effect.x:g} m ({unit})",
-                     [history.peak("coupled") * factor, history.peak("quasi_static") * factor],
-                     [history.daf(name) for name in ("coupled", "initial", "constant_force")]))  # fmt: skip
+        rows.append((f"reaction at {history.effect.x:g} m, upward ({unit})",
+                     [history.extreme("coupled", "max") * factor, history.extreme("quasi_static", "max") * factor],
+                     [history.daf(name, "max") for name in ("coupled", "initial", "constant_force")]))  # fmt: skip
     body = "".join(
         f"<tr><td>{html.escape(label)}</td><td>{peaks[0]:.4g}</td><td>{peaks[1]:.4g}</td>"
         + "".join(f"<td>{daf_text(value)}</td>" for value in dafs) + "</tr>"
@@ -74,14 +76,15 @@ def table(deck, x: float, result) -> str:
                    "reactions cannot be computed, only deflection and acceleration. " + methods)  # fmt: skip
     return f"""
 <table class="vbi-effects"><caption>At x = {section:.2f} m (the nearest of {len(deck.sections)} sections)</caption>
-<thead><tr><th>effect</th><th>peak coupled</th><th>peak quasi-static</th><th>DAF coupled</th>
+<thead><tr><th>effect</th><th>coupled</th><th>quasi-static</th><th>DAF coupled</th>
 <th>DAF initial loads</th><th>DAF constant force</th></tr></thead><tbody>{body}</tbody></table>
 <table class="vbi-wheels"><caption>Peak wheel loads</caption><thead><tr><th>axle</th><th>static (kN)</th>
 <th>peak coupled (kN)</th><th>ratio</th></tr></thead><tbody>{wheels}</tbody></table>
 <table class="vbi-codes"><caption>What design codes allow ({html.escape(codes["note"])})</caption>
 <tbody>{allowed}</tbody></table>
-<p class="vbi-hint">{html.escape(methods)}. DAF = max |effect| over the crossing ÷ max |quasi-static effect|
-(the static loads where they stand).</p>
+<p class="vbi-hint">{html.escape(methods)}. Each row is a signed extreme over the crossing (sagging +, hogging −;
+deflection and acceleration downward +; reactions upward +); its DAF is that extreme ÷ the quasi-static one of
+the same sign (the static loads where they stand), blank where the static loads give none.</p>
 """
 
 

@@ -55,7 +55,9 @@ def test_the_table_lists_every_effect_the_reactions_wheel_loads_and_codes(app):
     app.param.update(vehicle_model="two-axle", bridge_kind="continuous", span_lengths="18,24,18", show_effects=True)
     text = app._effects_text.object
     for support in (0, 12, 28, 40):
-        assert f"reaction at {support:g} m (kN)" in text
+        assert f"reaction at {support:g} m, upward (kN)" in text
+    assert "moment, sagging (kN·m)" in text and "moment, hogging (kN·m)" in text  # signed, apart (issue 22)
+    assert "shear, negative (kN)" in text
     assert "axle 2" in text and "CSA S6 clause 3.8.4.5.3" in text and "two axles" in text
     assert "for comparison, not a code check" in text
 

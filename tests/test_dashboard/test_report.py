@@ -131,7 +131,7 @@ def test_the_report_has_the_design_effects_with_their_dafs_and_the_codes():
     middle = deck.nearest(result.crossing.response_point)
     assert f"<td>{deck.daf('moment', middle):.3f}</td>" in page
     for support in (0, 12, 28, 40):
-        assert f"reaction at {support:g} m (kN)" in page
+        assert f"reaction at {support:g} m, upward (kN)" in page
     assert "for comparison, not a code check" in page and "CSA S6 clause 3.8.4.5.3" in page
     assert "Peak wheel loads" in page and "axle 2" in page
     assert page.count("along the deck (") == 4  # an envelope per effect: moment, shear, deflection, acceleration
