@@ -27,6 +27,7 @@ import numpy as np
 MAX_DEPTH = 64  # levels of nesting in a JSON or TOML file: the deepest schema needs 5
 MAX_FIELD_CHARS = 100  # characters in one CSV cell: a number in any notation fits in 30
 NUL = b"\x00"
+_BLANKS = str.maketrans("", "", " \t")  # a numeric CSV's cells carry no meaningful blanks
 
 
 class FileError(ValueError):
@@ -211,11 +212,18 @@ def read_keyed(source: str | Path | bytes, what: str, label: str, max_bytes: int
 
 def csv_rows(text: str, label: str, max_columns: int, max_rows: int) -> list[tuple[int, list[str]]]:
     """(line number, stripped cells) of each non-blank CSV line, every limit checked before the csv module."""
-    rows = []
     max_line = max_columns * (MAX_FIELD_CHARS + 2)
-    for number, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
+    lines = text.splitlines()
+    if '"' not in text and max(map(len, lines), default=0) <= MAX_FIELD_CHARS:  # most files: checked at once
+        rows = [(number, line.translate(_BLANKS).split(",")) for number, line in enumerate(lines, start=1)
+                if line and not line.isspace()]  # fmt: skip
+        if len(rows) > max_rows:
+            raise FileError(f"{label} has more than {max_rows} rows; at most {max_rows} are accepted")
+        if max((len(cells) for _, cells in rows), default=0) <= max_columns:
+            return rows
+    rows = []
+    quoted = '"' in text  # the csv module only where quotes need it: splitting is ten times faster
+    for number, line in enumerate(lines, start=1):
         if len(line) > max_line:
             pieces = line.split(",")
             if len(pieces) > max_columns:
@@ -224,20 +232,36 @@ def csv_rows(text: str, label: str, max_columns: int, max_rows: int) -> list[tup
             longest = max(len(piece) for piece in pieces)
             raise FileError(f"{label} line {number} has a field of {longest} characters; at most "
                             f"{MAX_FIELD_CHARS} are accepted")  # fmt: skip
+        if not line or line.isspace():
+            continue
         if len(rows) >= max_rows:
             raise FileError(f"{label} has more than {max_rows} rows; at most {max_rows} are accepted")
-        try:
-            cells = next(csv.reader([line]))
-        except (csv.Error, StopIteration) as error:
-            raise FileError(f"{label} line {number} is not CSV: {error}") from None
+        if quoted:
+            try:
+                cells = next(csv.reader([line]))
+            except (csv.Error, StopIteration) as error:
+                raise FileError(f"{label} line {number} is not CSV: {error}") from None
+        else:
+            cells = line.split(",")
         if len(cells) > max_columns:
             raise FileError(f"{label} line {number} has {len(cells)} columns; at most {max_columns} are accepted")
-        for cell in cells:
-            if len(cell) > MAX_FIELD_CHARS:
-                raise FileError(f"{label} line {number} has a field of {len(cell)} characters; at most "
-                                f"{MAX_FIELD_CHARS} are accepted")  # fmt: skip
+        if len(line) > MAX_FIELD_CHARS:  # a shorter line cannot hold a longer field
+            for cell in cells:
+                if len(cell) > MAX_FIELD_CHARS:
+                    raise FileError(f"{label} line {number} has a field of {len(cell)} characters; at most "
+                                    f"{MAX_FIELD_CHARS} are accepted")  # fmt: skip
         rows.append((number, [cell.strip() for cell in cells]))
     return rows
+
+
+def numbers_of(rows: list[tuple[int, list[str]]]) -> np.ndarray | None:
+    """The cells of equally long rows as one array of finite floats, or None when one is not (the caller then
+    names it, row by row): numpy converts them at once."""
+    try:
+        table = np.array([cells for _, cells in rows], dtype=float)
+    except ValueError:
+        return None
+    return table if table.ndim == 2 and np.all(np.isfinite(table)) else None
 
 
 def is_number(text: str) -> bool:

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from .bridge import ModalBridge
-from .files import FileError, csv_rows, is_number, parse_keyed, read_text
+from .files import FileError, csv_rows, is_number, numbers_of, parse_keyed, read_text
 from .validation import check_number, known_keys, suggestion
 
 MAX_BYTES = 5_000_000
@@ -216,14 +216,14 @@ def _from_csv(text: str, label: str) -> ModeTable:
         raise FileError(f"{label}: a modes CSV needs '# frequency_hz, ...' and '# modal_mass_kg, ...' rows before "
                         "the table")  # fmt: skip
     modes = len(meta["frequency_hz"])
-    columns = []
     for line, cells in rows:
         if len(cells) != modes + 1:
             raise FileError(f"{label} line {line}: expected x and {modes} shape values; got {len(cells)} cells")
-        columns.append(tuple(_number(f"line {line}", cell) for cell in cells))
-    if len(columns) < 2:
-        raise FileError(f"{label} has {len(columns)} stations; at least 2 are needed")
-    table = np.array(columns)
+    table = numbers_of(rows)
+    if table is None:  # name the cell that is not a finite number
+        table = np.array([[_number(f"line {line}", cell) for cell in cells] for line, cells in rows])
+    if len(table) < 2:
+        raise FileError(f"{label} has {len(table)} stations; at least 2 are needed")
     span = meta.get("span_m", (table[-1, 0],))
     return ModeTable(
         span=span[0] if span else table[-1, 0],

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 from scipy import fft as sp_fft
 
-from .files import FileError, csv_rows, is_number, read_text
+from .files import FileError, csv_rows, is_number, numbers_of, read_text
 from .profile import Sampled, Stepped
 from .validation import check_choice, check_integer, check_number
 
@@ -160,17 +160,20 @@ def read_profile_table(source: str | Path | bytes, name: str | None = None) -> P
     rows = csv_rows(text, label, 2, MAX_PROFILE_ROWS + 1)
     if rows and not is_number(rows[0][1][0]):
         rows = rows[1:]
-    values = []
     for line, row in rows:
         if len(row) != 2:
             raise FileError(f"{label} line {line}: expected two columns x, height; got {len(row)}")
-        try:
-            values.append((float(row[0]), float(row[1])))
-        except ValueError:
-            raise FileError(f"{label} line {line}: {row[0][:30]!r}, {row[1][:30]!r} are not numbers") from None
-    if len(values) < 2:
-        raise FileError(f"{label} has {len(values)} data rows; at least 2 are needed")
-    x, heights = np.array(values).T
+    table = numbers_of(rows)
+    if table is None:  # name the first row that is not two numbers
+        for line, row in rows:
+            try:
+                float(row[0]), float(row[1])
+            except ValueError:
+                raise FileError(f"{label} line {line}: {row[0][:30]!r}, {row[1][:30]!r} are not numbers") from None
+        table = np.array([[float(cell) for cell in row] for _, row in rows]).reshape(-1, 2)
+    if len(table) < 2:
+        raise FileError(f"{label} has {len(table)} data rows; at least 2 are needed")
+    x, heights = table.T
     return ProfileTable(tuple(map(float, x)), tuple(map(float, heights)), label[:120])
 
 

@@ -22,6 +22,8 @@ A scenario round-trips through JSON and TOML with the same keys::
 from __future__ import annotations
 
 import json
+
+import numpy as np
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -275,6 +277,10 @@ def _numbers(label: str, where: str, values, most: int) -> tuple[float, ...]:
         raise ValueError(f"{label}: {where} must be a list of numbers")
     if len(values) > most:
         raise ValueError(f"{label}: {where} has {len(values)} values; at most {most} are accepted")
+    if all(type(value) in (int, float) for value in values):  # the common case, checked at once
+        array = np.array(values, dtype=float)
+        if np.all(np.isfinite(array)):
+            return tuple(array.tolist())
     return tuple(_value(label, f"{where}[{i}]", value) for i, value in enumerate(values))
 
 
