@@ -22,10 +22,10 @@ A scenario round-trips through JSON and TOML with the same keys::
 from __future__ import annotations
 
 import json
-
-import numpy as np
 from dataclasses import dataclass, fields
 from pathlib import Path
+
+import numpy as np
 
 from .files import read_keyed
 from .modes_file import ModeTable, read_modes
