@@ -59,12 +59,16 @@ def scenario_json() -> bytes:
 
 
 def main() -> None:
-    files = {"modes CSV": (modes_csv(), read_modes, lambda data: list(csv.reader(io.StringIO(data.decode())))),
-             "profile CSV": (profile_csv(), read_profile_table, lambda data: list(csv.reader(io.StringIO(data.decode())))),
-             "scenario JSON": (scenario_json(), read_scenario, lambda data: json.loads(data))}  # fmt: skip
+    def bare_csv(data):
+        return list(csv.reader(io.StringIO(data.decode())))
+
+    files = {"modes CSV": (modes_csv(), read_modes, bare_csv),
+             "profile CSV": (profile_csv(), read_profile_table, bare_csv),
+             "scenario JSON": (scenario_json(), read_scenario, json.loads)}  # fmt: skip
     print(f"{'file':16s} {'size (MB)':>9s} {'reader (s)':>11s} {'bare parser (s)':>16s} {'ratio':>6s}")
     for name, (data, reader, bare) in files.items():
-        ours, baseline = median_seconds(lambda: reader(data)), median_seconds(lambda: bare(data))
+        ours = median_seconds(lambda reader=reader, data=data: reader(data))
+        baseline = median_seconds(lambda bare=bare, data=data: bare(data))
         print(f"{name:16s} {len(data) / 1e6:9.2f} {ours:11.3f} {baseline:16.3f} {ours / baseline:6.1f}")
     hostile = {"JSON nested 100 000 deep": ('{"a": ' + "[" * 100_000 + "]" * 100_000 + "}").encode(),
                f"CSV field of {40 * MAX_FIELD_CHARS * 50} chars": b"x,h\n0," + b"1" * (40 * MAX_FIELD_CHARS * 50),
@@ -72,8 +76,8 @@ def main() -> None:
                "NUL byte in 4 MB": b"0,0\n" * 1_000_000 + b"\x00"}  # fmt: skip
     print("\nhostile files, refused (the slowest of the readers):")
     for name, data in hostile.items():
-        seconds = max(median_seconds(lambda reader=reader: reader(data)) for reader in (read_modes, read_profile_table,
-                                                                                       read_scenario))  # fmt: skip
+        readers = (read_modes, read_profile_table, read_scenario)
+        seconds = max(median_seconds(lambda reader=reader, data=data: reader(data)) for reader in readers)
         print(f"  {name:32s} {seconds * 1000:8.1f} ms")
 
 
