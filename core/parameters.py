@@ -68,7 +68,9 @@ class Parameter:
 
     def slip_hint(self, value) -> str:
         """`` (did you mean 14 t/m = 14000 kg/m?)`` when a unit slip brings ``value`` into range, else ''."""
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or abs(value) > 1e300:
+            return ""
+        if not math.isfinite(value):
             return ""
         for unit, factor in self.slips:
             converted = value * factor

@@ -1,26 +1,30 @@
 """What ``panel serve`` loads before it starts the dashboard's server (``--plugins dashboard.plugin``, as
-``vbi serve`` runs it): the Host check against DNS rebinding (:mod:`dashboard.hostguard`), and a stop
-that stops the worker processes too.
+``vbi serve`` runs it): the Host check against DNS rebinding (:mod:`dashboard.hostguard`), a stop that stops
+the worker processes too, and links read even where Panel's own reading of them failed.
 
-Without it, SIGTERM or Ctrl-C stopped the event loop, but Python's exit then waited for every worker's
-running solve (concurrent.futures joins its workers at exit): a server with a busy worker kept running
-for minutes. Bokeh calls ``Server.stop`` as its loop ends, before that join; the workers are killed there.
-:func:`install` is also called by the app itself, for a server started without the plugin.
+Without the stop, SIGTERM or Ctrl-C stopped the event loop, but Python's exit then waited for every worker's
+running task (concurrent.futures joins its workers at exit). Bokeh calls ``Server.stop`` as its loop ends,
+before that join; the workers are killed there. :func:`install` is also called by the app itself, for a
+server started without the plugin.
 """
 
 from __future__ import annotations
 
 from bokeh.server.server import Server
+from panel.io import location as location_module
 
 from . import hostguard, jobs
+from .links import MAX_TEXT
 
 ROUTES: list = []  # Panel's plugin interface: this plugin adds no page
 
 
 def install() -> None:
-    """The Host check on every server of this process, and the workers stopped with the server (once)."""
+    """The Host check on every server of this process, the workers stopped with the server, and links that
+    Panel cannot parse read all the same (each once)."""
     hostguard.install()
     hostguard.guard_running_servers()
+    _read_any_link()
     if getattr(Server, "_vbi_stops_workers", False):
         return
     stop = Server.stop
@@ -31,6 +35,33 @@ def install() -> None:
 
     Server.stop = stop_with_workers
     Server._vbi_stops_workers = True
+
+
+def _read_any_link() -> None:
+    """Panel's Location parses a link's query with ``panel.util.parse_query``, which turns digit strings into
+    ints and raises on a value of more than 4300 digits, before the app's own link parser
+    (:mod:`dashboard.links`) can refuse it: the page never drew. Panel's Location reads it here with each key
+    and value cut to one character more than the app reads, so that the app still names the key it ignores.
+    ``tests/test_ui/test_hostile_ui.py`` fails loudly if Panel stops reading queries through this name."""
+    if getattr(location_module, "_vbi_reads_any_link", False):
+        return
+    parse = location_module.parse_query
+
+    def parse_shortened(query: str):
+        return parse(_shortened(query))
+
+    location_module.parse_query = parse_shortened
+    location_module._vbi_reads_any_link = True
+
+
+def _shortened(uri: str) -> str:
+    """``uri`` (or a bare "?query") with each query key and value cut to MAX_TEXT + 1 characters."""
+    path, mark, query = str(uri).partition("?")
+    if not mark:
+        return uri
+    fields = [field.partition("=") for field in query.split("&")]
+    cut = [f"{key[: MAX_TEXT + 1]}{equals}{value[: MAX_TEXT + 1]}" for key, equals, value in fields]
+    return f"{path}?{'&'.join(cut)}"
 
 
 install()

@@ -156,3 +156,12 @@ def _alive(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
     except OSError:
         return False
+
+
+def test_a_link_panel_itself_cannot_parse_still_draws_the_page(served_app, watched_page):
+    # Panel's Location.from_request turns digit strings into ints, which raises past 4300 digits
+    page = watched_page
+    mark = served_app.mark()
+    open_app(page, served_app + "?alpha=" + "9" * 5000 + "&gamma=0.5", showing=Case(gamma=0.5))
+    expect(page.locator("body")).to_contain_text("Ignored from the link: alpha = ", timeout=20_000)
+    assert served_app.tracebacks(mark) == []
