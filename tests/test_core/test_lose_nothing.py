@@ -118,6 +118,8 @@ def test_a_fractional_seed_is_refused(tmp_path):
 class Silent:
     """A TCP server that accepts and says nothing, as a web server does to a client that sends nothing."""
 
+    greeting = b""
+
     def __init__(self):
         self.socket = socket.create_server(("127.0.0.1", 0))
         self.port = self.socket.getsockname()[1]
@@ -130,20 +132,15 @@ class Silent:
                 connection, _ = self.socket.accept()
             except OSError:
                 return
+            if self.greeting:
+                connection.sendall(self.greeting)
             self.connections.append(connection)
 
 
 class Talker(Silent):
     """A server that answers every connection with bytes of another protocol at once."""
 
-    def _accept(self):
-        while True:
-            try:
-                connection, _ = self.socket.accept()
-            except OSError:
-                return
-            connection.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 4)
-            self.connections.append(connection)
+    greeting = b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 4
 
 
 @pytest.mark.parametrize("server", [Silent, Talker], ids=["silent", "another-protocol"])
