@@ -44,7 +44,7 @@ from .bridge import ModalBridge
 from .crossing import Crossing
 from .modes_file import ModeTable
 from .parameters import NONDIMENSIONAL, PARAMETERS
-from .profile import Smooth, Step
+from .profile import Smooth, Step, WithExit
 from .roughness import ROUGHNESS, ProfileTable, rough_profile
 from .scenario import Scenario
 from .validation import check_choice, check_number
@@ -81,6 +81,8 @@ class Case:
         raised by the entry step; it replaces roughness, and must reach the end of the span
     approach : float, m of rough road before the entry, 0 to 1000; the vehicle starts at rest
         there and arrives already moving. Results still start at the entry.
+    exit_step : float, m, −0.2 to 0.2: the rise of the road at the exit joint (x = L; negative, a drop). In
+        metres, not in y_st: the joint is the road's, whatever the vehicle.
     """
 
     alpha: float = 0.1
@@ -104,6 +106,7 @@ class Case:
     approach: float = 0.0
     vehicle_file: VehicleSpec | None = None
     response_point: float | None = None
+    exit_step: float = 0.0
 
     def __post_init__(self):
         table = self.modes_table
@@ -118,7 +121,7 @@ class Case:
             object.__setattr__(self, "mass_per_length", 2 * table.unit_first_mass() / table.span)
             if table.damping is not None:
                 object.__setattr__(self, "zeta_b", table.damping[0])
-        for name in (*VALIDATED, "modes", "seed", "tyre_patch", "approach"):
+        for name in (*VALIDATED, "modes", "seed", "tyre_patch", "approach", "exit_step"):
             object.__setattr__(self, name, PARAMETERS[name].check(getattr(self, name)))
         if self.response_point is not None:
             object.__setattr__(self, "response_point", check_number("response_point", self.response_point, 0,
@@ -304,7 +307,8 @@ class Case:
             text += f", tyre patch {self.tyre_patch:g} m"
         if self.approach and self.rough:
             text += f", {self.approach:g} m approach"
-        return text + (f", step h_s = {self.bump:g} at entry" if self.bump else "")
+        text += f", step h_s = {self.bump:g} at entry" if self.bump else ""
+        return text + (f", exit joint {1000 * self.exit_step:g} mm" if self.exit_step else "")
 
     @property
     def beyond_paper(self) -> tuple[str, ...]:
@@ -371,7 +375,7 @@ class Case:
             modes_table=self.modes_table, vehicle=self.vehicle, vehicle_file=self.vehicle_file,
             roughness=self.roughness, seed=self.seed, tyre_patch_m=self.tyre_patch, approach_m=self.approach,
             measured_profile=self.measured_profile, gravity_m_per_s2=self.gravity,
-            response_point_m=self.response_point,
+            response_point_m=self.response_point, exit_step_height_m=self.exit_step,
         )  # fmt: skip
 
     def with_own_vehicle(self) -> Case:
@@ -411,7 +415,11 @@ class Case:
         return vehicle(self.vehicle, self.gravity)
 
     def profile(self):
-        """The road: level, the entry step, and roughness over the span and the wheelbase."""
+        """The road: level, the entry step, roughness over the span and the wheelbase, and the exit joint."""
+        road = self._road_to_exit()
+        return WithExit(road, self.exit_step, self.span) if self.exit_step else road
+
+    def _road_to_exit(self):
         if self.measured_profile is not None:
             return self.measured_profile.profile(self.step_height)
         if self.roughness == "none" and self.tyre_patch == 0:

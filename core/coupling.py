@@ -22,6 +22,7 @@ import numpy as np
 
 from . import compiled
 from .crossing import Grid
+from .profile import exit_step
 
 UPDATES = ("auto", "march", "gmres", "average", "anderson")
 _DIVERGED = 1e8  # relative residual taken as divergence
@@ -341,9 +342,13 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
     # Sudden rises under each tyre at its entry become velocity jumps (impulses).
     jumps = np.zeros((steps + 1, size))
     inside: dict[int, list[tuple[float, np.ndarray]]] = {}
-    for wheel, time in enumerate(vehicle.axle_offsets / crossing.speed):
+    joint, at = exit_step(crossing.profile)
+    entries = [(wheel, time, crossing.profile.entry_step) for wheel, time in enumerate(vehicle.axle_offsets /
+                                                                                       crossing.speed)]  # fmt: skip
+    exits = [(wheel, time + at / crossing.speed, joint) for wheel, time, _ in entries] if joint else []
+    for wheel, time, height in entries + exits:
         rise = np.zeros(vehicle.wheels)
-        rise[wheel] = crossing.profile.entry_step
+        rise[wheel] = height
         if not rise.any() or time > t[-1]:
             continue
         jump = np.zeros(size)

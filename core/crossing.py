@@ -12,6 +12,7 @@ import numpy as np
 from . import compiled
 from .batch import Memo, stack
 from .bridge import ModalBridge, modal_recursion
+from .profile import exit_step
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
 
@@ -382,13 +383,22 @@ class Grid:
         it is taken out of the sampled elevation and its response added exactly.
         """
         rise = np.array([c.profile.entry_step for c in self.crossings], dtype=float)
-        if not rise.any():
+        joints = np.array([exit_step(c.profile) for c in self.crossings], dtype=float)  # (B, 2): height, where
+        if not rise.any() and not joints[:, 0].any():
             return self.road_loads(self.elevation, self.elevation_rate)
         entered = self.positions >= 0  # the profile's own convention: the step holds from x = 0
         times = stack([c.vehicle.axle_offsets / c.speed for c in self.crossings])  # (B, W)
         continuous = self.elevation - rise[:, None, None] * entered
-        rises = np.broadcast_to(rise[:, None], times.shape)
-        return self.road_loads(continuous, self.elevation_rate) + self.road_loads.steps(self.t, rises, times)
+        loads = 0.0
+        if rise.any():
+            loads = self.road_loads.steps(self.t, np.broadcast_to(rise[:, None], times.shape), times)
+        if joints[:, 0].any():  # the exit joint, the same way, where each wheel reaches it
+            at = np.where(joints[:, 0] != 0, joints[:, 1], 0.0)
+            continuous = continuous - joints[:, 0, None, None] * (self.positions >= at[:, None, None])
+            speeds = np.array([c.speed for c in self.crossings])
+            exits = times + at[:, None] / speeds[:, None]
+            loads = loads + self.road_loads.steps(self.t, np.broadcast_to(joints[:, :1], times.shape), exits)
+        return self.road_loads(continuous, self.elevation_rate) + loads
 
     def modal_states(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``."""

@@ -145,6 +145,7 @@ PARAMETERS = _table(
               slips=(("rad/s", 1 / (2 * math.pi)),)),
     Parameter("speed", "V", "speed", "m/s", 0.01, 150.0, slips=(("km/h", 1 / 3.6),)),
     Parameter("step_height", "H_s", "step height at entry", "m", -0.2, 0.2),  # a joint's rise (or dip) of 200 mm
+    Parameter("exit_step", "H_e", "step height at the exit joint", "m", -0.2, 0.2, option="--exit-step-mm"),
     # How the crossing is modelled and solved.
     Parameter("modes", "", "bridge modes", "", 1, 20, option="--modes", integer=True),
     Parameter("seed", "", "roughness seed", "", 0, 2**32 - 1, option="--seed", integer=True),

@@ -122,6 +122,50 @@ class Sampled:
 
 
 @dataclass(frozen=True, eq=False)
+class WithExit:
+    """A ``base`` profile with a joint of ``height_m`` (m; negative: a drop) at the bridge's exit, x = ``at_m``.
+
+    Each tyre meets it as a sudden rise, as at the entry: its damper gives the vehicle an impulse there.
+    """
+
+    base: object
+    height_m: float
+    at_m: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "height_m", check_number("exit step height", self.height_m, -MAX_STEP, MAX_STEP))
+        object.__setattr__(self, "at_m", check_number("exit position", self.at_m, 0, low_open=True))
+
+    def height(self, x: np.ndarray) -> np.ndarray:
+        return self.base.height(x) + np.where(np.asarray(x) >= self.at_m, self.height_m, 0.0)
+
+    def slope(self, x: np.ndarray) -> np.ndarray:
+        return self.base.slope(x)
+
+    @property
+    def entry_step(self) -> float:
+        return self.base.entry_step
+
+    @property
+    def exit_step(self) -> tuple[float, float]:
+        """(height, position) of the exit joint."""
+        return self.height_m, self.at_m
+
+    @property
+    def spacing(self) -> float:
+        return self.base.spacing
+
+    @property
+    def approach(self) -> float:
+        return float(getattr(self.base, "approach", 0.0))
+
+
+def exit_step(profile) -> tuple[float, float]:
+    """(height, position) of a profile's exit joint; (0, inf) for one without."""
+    return getattr(profile, "exit_step", (0.0, np.inf))
+
+
+@dataclass(frozen=True, eq=False)
 class Stepped:
     """A ``base`` profile with a step of ``height_m`` (m) at the entry, x = 0."""
 

@@ -14,7 +14,7 @@ A scenario round-trips through JSON and TOML with the same keys::
                first_frequency_hz, damping, modes, modes_file (a modes JSON object, optional)
     [vehicle]  model (a library name, or "file"), mass_kg, bounce_frequency_hz, bounce_damping,
                file (a vehicle-file object, with model = "file")
-    [road]     step_height_m, roughness, seed, tyre_patch_m, approach_m,
+    [road]     step_height_m, exit_step_height_m (optional), roughness, seed, tyre_patch_m, approach_m,
                profile ({x_m: [...], height_m: [...]}, optional)
     speed_m_per_s, gravity_m_per_s2, response_point_m (optional)
 """
@@ -84,6 +84,7 @@ class Scenario:
     measured_profile: ProfileTable | None = None
     gravity_m_per_s2: float = 9.81
     response_point_m: float | None = None
+    exit_step_height_m: float = 0.0
     effects: tuple[str, ...] = ()
     fatigue: tuple[str, ...] = ()
     realisations: int = 1
@@ -97,7 +98,7 @@ class Scenario:
         beyond = {"vehicle": self.vehicle, "roughness": self.roughness, "seed": self.seed,
                   "tyre_patch": self.tyre_patch_m, "approach": self.approach_m, "modes_table": self.modes_table,
                   "measured_profile": self.measured_profile, "vehicle_file": self.vehicle_file,
-                  "response_point": self.response_point_m}  # fmt: skip
+                  "response_point": self.response_point_m, "exit_step": self.exit_step_height_m}  # fmt: skip
         if len(self.spans_m) > 1:
             beyond["spans"] = tuple(self.spans_m)
         return Case.from_physical(
@@ -136,6 +137,8 @@ class Scenario:
             vehicle["file"] = self.vehicle_file.to_dict()
         road = {"step_height_m": self.step_height_m, "roughness": self.roughness, "seed": self.seed,
                 "tyre_patch_m": self.tyre_patch_m, "approach_m": self.approach_m}  # fmt: skip
+        if self.exit_step_height_m:
+            road["exit_step_height_m"] = self.exit_step_height_m
         if self.measured_profile is not None:
             road["profile"] = {"x_m": list(self.measured_profile.x), "height_m": list(self.measured_profile.heights),
                                "name": self.measured_profile.name}  # fmt: skip
@@ -162,7 +165,7 @@ METHODS = ("iterative", "monolithic")
 BRIDGE_KEYS = ("span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz", "damping", "modes",
                "modes_file")  # fmt: skip
 VEHICLE_KEYS = ("model", "mass_kg", "bounce_frequency_hz", "bounce_damping", "file")
-ROAD_KEYS = ("step_height_m", "roughness", "seed", "tyre_patch_m", "approach_m", "profile")
+ROAD_KEYS = ("step_height_m", "exit_step_height_m", "roughness", "seed", "tyre_patch_m", "approach_m", "profile")
 PROFILE_KEYS = ("x_m", "height_m", "name")
 MAX_PROFILE_POINTS = 200_000
 
@@ -204,6 +207,7 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         vehicle_damping=_number(label, "vehicle.", vehicle, "bounce_damping"),
         speed_m_per_s=_number(label, "", data, "speed_m_per_s"),
         step_height_m=_number(label, "road.", road, "step_height_m", 0.0),
+        exit_step_height_m=_number(label, "road.", road, "exit_step_height_m", 0.0),
         roughness=_text(label, "road.roughness", road, "roughness", "none"),
         seed=_integer(label, "road.", road, "seed", 0, PARAMETERS["seed"]),
         tyre_patch_m=_number(label, "road.", road, "tyre_patch_m", 0.0),

@@ -160,6 +160,9 @@ def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--response-point", type=_number, default=None, metavar="METRES",
                         help="where deflections are measured, in m from the entry [default: midspan of the "
                         "longest span]")  # fmt: skip
+    parser.add_argument("--exit-step-mm", type=_number, default=None, metavar="MM",
+                        help="the exit joint's step (mm; negative, a drop), −200 to 200; in millimetres of road, "
+                        "not in y_st [default: 0]")  # fmt: skip
     parser.add_argument("--tyre-patch", type=_number, default=None, metavar="METRES",
                         help="moving-average tyre-patch filter length, 0–1 m [default: 0]")  # fmt: skip
 
@@ -249,7 +252,7 @@ def runs_as_it_is(args) -> bool:
 
 
 MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", "seed": 0, "approach": 0.0,
-                  "tyre_patch": 0.0}  # fmt: skip
+                  "tyre_patch": 0.0, "exit_step_mm": 0.0}  # fmt: skip
 # Options that describe the case, which --scenario gives whole: each defaults to None, so that one given is
 # seen as given even when its value equals the default.
 CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
@@ -387,6 +390,8 @@ def model_from_args(args) -> dict:
         fields["vehicle_file"] = read_vehicle(args.vehicle_file)
     if args.response_point is not None:
         fields["response_point"] = args.response_point
+    if args.exit_step_mm:
+        fields["exit_step"] = PARAMETERS["exit_step"].check(args.exit_step_mm / 1000, "--exit-step-mm (in m)")
     return fields
 
 
@@ -429,6 +434,8 @@ def model_command(case: Case) -> list[str]:
         words += ["--approach", repr(case.approach)]
     if case.response_point is not None:
         words += ["--response-point", repr(case.response_point)]
+    if case.exit_step:
+        words += ["--exit-step-mm", repr(1000 * case.exit_step)]
     return words
 
 
