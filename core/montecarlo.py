@@ -18,7 +18,7 @@ from .case import Case
 from .effects import parse_effects
 from .guideline import THRESHOLD
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL
-from .sweep import daf_column, sweep
+from .sweep import daf_column, fatigue_columns, sweep
 from .validation import check_integer
 
 MAX_REALISATIONS = 10_000
@@ -47,6 +47,7 @@ class MonteCarlo:
     complete: bool
     requested: int
     dafs: dict = field(default_factory=dict)
+    fatigue: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.seeds)
@@ -66,16 +67,26 @@ class MonteCarlo:
     def daf_statistics(self) -> dict[str, dict[str, float]]:
         """For each effect asked for: the mean and 5/50/95 % points of its coupled DAF over the realisations
         (of those that have one)."""
-        out = {}
-        for label, values in self.dafs.items():
-            values = values[np.isfinite(values)]
-            if not len(values):
-                continue
-            row = {"mean": float(np.mean(values))}
-            points = np.percentile(values, PERCENTILES)
-            row.update({f"p{q}": float(v) for q, v in zip(PERCENTILES, points, strict=True)})
-            out[label] = row
-        return out
+        return _distribution(self.dafs)
+
+    def fatigue_statistics(self) -> dict[str, dict[str, float]]:
+        """For each fatigue section asked for, by S–N slope (``moment@20_fatigue_m3``): the mean and 5/50/95 %
+        points of its fatigue amplification over the realisations."""
+        return _distribution(self.fatigue)
+
+
+def _distribution(columns: dict) -> dict[str, dict[str, float]]:
+    """The mean and 5/50/95 % points of each column's finite values (a column with none is left out)."""
+    out = {}
+    for label, values in columns.items():
+        values = values[np.isfinite(values)]
+        if not len(values):
+            continue
+        row = {"mean": float(np.mean(values))}
+        points = np.percentile(values, PERCENTILES)
+        row.update({f"p{q}": float(v) for q, v in zip(PERCENTILES, points, strict=True)})
+        out[label] = row
+    return out
 
 
 def monte_carlo(
@@ -90,6 +101,7 @@ def monte_carlo(
     pending: int | None = None,
     effects=(),
     client=None,
+    fatigue=(),
 ) -> MonteCarlo:
     """Solve ``realisations`` seeded roughness realisations of ``case`` (its roughness must not be "none").
 
@@ -107,7 +119,8 @@ def monte_carlo(
     seeds = np.arange(case.seed, case.seed + realisations)
     table = sweep({"seed": seeds}, case, tol=tol, max_iterations=max_iterations, progress=progress,
                   cancelled=cancelled, executor=executor, pending=pending, effects=effects,
-                  client=client)  # fmt: skip
+                  client=client, fatigue=fatigue)  # fmt: skip
     dafs = {effect.label: table[daf_column(effect)] for effect in parse_effects(effects)}
+    amplifications = {column: table[column] for effect in parse_effects(fatigue) for column in fatigue_columns(effect)}
     return MonteCarlo(case, table["seed"], table["std_error"], table["max_error"], table["converged"],
-                      table["iterations"], table.complete, realisations, dafs)  # fmt: skip
+                      table["iterations"], table.complete, realisations, dafs, amplifications)  # fmt: skip

@@ -22,6 +22,7 @@ from . import budget
 from .case import Case
 from .crossing import resolve_together
 from .effects import parse_effects
+from .fatigue import SLOPES, fatigue_ranges
 from .guideline import THRESHOLD, guideline
 from .parameters import NONDIMENSIONAL, PARAMETERS
 from .simulate import DEFAULT_MAX_ITERATIONS, DEFAULT_TOL, solve_crossings
@@ -236,6 +237,7 @@ def sweep(
     effects=(),
     client=None,
     task_cases: int | None = None,
+    fatigue=(),
 ) -> SweepTable:
     """Solve every case of a grid with the iteration (falling back as :func:`core.simulate` does), in batches.
 
@@ -269,7 +271,8 @@ def sweep(
     max_iterations = check_integer("max_iterations", max_iterations, 1, 10_000)
     grid = StudyGrid.of(base, values)
     effects = parse_effects(effects)
-    for effect in effects:  # the swept parameters leave the bridge's geometry as it is
+    fatigue = parse_effects(fatigue)
+    for effect in (*effects, *fatigue):  # the swept parameters leave the bridge's geometry as it is
         effect.check(base.bridge())
     if executor is not None and client is not None:
         raise ValueError("give an executor or a Dask client, not both")
@@ -279,14 +282,14 @@ def sweep(
         owned = client.get_executor(pure=False)  # tasks are not deduplicated by their arguments
         try:
             outputs, done = _distribute(grid, owned, tol, max_iterations, progress, cancelled, pending, effects,
-                                        task_cases)  # fmt: skip
+                                        task_cases, fatigue)  # fmt: skip
         finally:
             owned.shutdown(wait=False)  # cancels whatever is still queued
     elif executor is not None:
         outputs, done = _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects,
-                                    task_cases)  # fmt: skip
+                                    task_cases, fatigue)  # fmt: skip
     else:
-        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects)
+        outputs, done = _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects, fatigue)
     rows = np.flatnonzero(done)
     columns = {name: grid.values(name, rows).astype(float) for name in NONDIMENSIONAL}
     columns.update({name: outputs[name][rows] for name in ("std_error", "max_error")})
@@ -294,6 +297,7 @@ def sweep(
     columns["iterations"] = outputs["iterations"][rows].astype(int)
     columns["window_passes"] = outputs["window_passes"][rows].astype(int)
     columns.update({name: outputs[name][rows] for effect in effects for name in effect_columns(effect)})
+    columns.update({name: outputs[name][rows] for effect in fatigue for name in fatigue_columns(effect)})
     if "seed" in values:
         columns["seed"] = grid.values("seed", rows).astype(int)
     return SweepTable(columns, bool(done.all()), len(grid))
@@ -302,13 +306,14 @@ def sweep(
 ROWS_AT_ONCE = 4096  # cases built at a time in-process, so that a large study's cases never all exist at once
 
 
-def _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects=()):
+def _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects=(), fatigue=()):
     total = len(grid)
-    outputs, done = _empty_outputs(total, effects), np.zeros(total, dtype=bool)
+    outputs, done = _empty_outputs(total, effects, fatigue), np.zeros(total, dtype=bool)
     for start in range(0, total, ROWS_AT_ONCE):
         rows = np.arange(start, min(start + ROWS_AT_ONCE, total))
         report = None if progress is None else (lambda finished, _, start=start: progress(start + finished, total))
-        part, finished = _solve_cases(grid.cases(rows), tol, max_iterations, report, cancelled, effects)
+        part, finished = _solve_cases(grid.cases(rows), tol, max_iterations, report, cancelled, effects,
+                                      fatigue=fatigue)  # fmt: skip
         for name, column in part.items():
             outputs[name][rows] = column
         done[rows] = finished
@@ -317,16 +322,18 @@ def _solve_in_process(grid, tol, max_iterations, progress, cancelled, effects=()
     return outputs, done
 
 
-def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: int, effects=()) -> dict[str, np.ndarray]:
+def solve_rows(grid: StudyGrid, rows: np.ndarray, tol: float, max_iterations: int, effects=(),
+               fatigue=()) -> dict[str, np.ndarray]:  # fmt: skip
     """One task of a distributed study: the outputs of ``rows`` of ``grid``, in that order."""
-    outputs, _ = _solve_cases(grid.cases(rows), tol, max_iterations, None, None, effects)
+    outputs, _ = _solve_cases(grid.cases(rows), tol, max_iterations, None, None, effects, fatigue=fatigue)
     return outputs
 
 
-def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects=(), task_cases=None):
+def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pending, effects=(), task_cases=None,
+                fatigue=()):  # fmt: skip
     """Submit the grid's rows as tasks, at most ``pending`` at a time, and gather their outputs in row order."""
     total = len(grid)
-    outputs = _empty_outputs(total, effects)
+    outputs = _empty_outputs(total, effects, fatigue)
     done = np.zeros(total, dtype=bool)
     size = grid.task_size() if task_cases is None else task_cases
     tasks = [np.arange(start, min(start + size, total)) for start in range(0, total, size)]
@@ -338,7 +345,7 @@ def _distribute(grid, executor, tol, max_iterations, progress, cancelled, pendin
                 rows = next(queue, None)
                 if rows is None:
                     break
-                waiting[executor.submit(solve_rows, grid, rows, tol, max_iterations, effects)] = rows
+                waiting[executor.submit(solve_rows, grid, rows, tol, max_iterations, effects, fatigue)] = rows
             if not waiting:
                 break
             finished, _ = wait(waiting, timeout=0.5, return_when=FIRST_COMPLETED)
@@ -368,16 +375,23 @@ def effect_columns(effect) -> tuple[str, str, str, str]:
     return daf_column(effect), f"{effect.label}_peak", f"{effect.label}_daf_max", f"{effect.label}_daf_min"
 
 
-def _empty_outputs(count: int, effects=()) -> dict[str, np.ndarray]:
+def fatigue_columns(effect) -> tuple[str, str]:
+    """The sweep's columns of a fatigue section: its fatigue amplification for S–N slopes m = 3 and 5."""
+    return f"{effect.label}_fatigue_m3", f"{effect.label}_fatigue_m5"
+
+
+def _empty_outputs(count: int, effects=(), fatigue=()) -> dict[str, np.ndarray]:
     outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations", "window_passes")}
     outputs["converged"] = np.zeros(count, dtype=bool)
     outputs.update({name: np.full(count, np.nan) for effect in effects for name in effect_columns(effect)})
+    outputs.update({name: np.full(count, np.nan) for effect in fatigue for name in fatigue_columns(effect)})
     return outputs
 
 
-def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), update="auto"):
+def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), update="auto", fatigue=()):
     """Outputs for ``cases`` (and which were done), solved in batches of crossings of the same shapes."""
-    outputs = _empty_outputs(len(cases), effects)
+    outputs = _empty_outputs(len(cases), effects, fatigue)
+    asked = (*effects, *(effect for effect in fatigue if effect not in effects))  # each history computed once
     done = np.zeros(len(cases), dtype=bool)
     crossings = [case.crossing() for case in cases]
     resolve_together(crossings)
@@ -391,19 +405,25 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
                 return outputs, done
             chunk = np.array(members[start : start + size])
             solved = solve_crossings([crossings[i] for i in chunk], tol=tol, max_iterations=max_iterations,
-                                     update=update, effects=effects)  # fmt: skip
+                                     update=update, effects=asked)  # fmt: skip
             largest, sigma = solved.error_measures()
             outputs["std_error"][chunk], outputs["max_error"][chunk] = sigma, largest
             outputs["converged"][chunk] = [solution.converged for solution in solved.solutions]
             outputs["iterations"][chunk] = [solution.iterations for solution in solved.solutions]
             outputs["window_passes"][chunk] = [solution.window_passes for solution in solved.solutions]
-            results = solved.results() if effects else []
+            results = solved.results() if asked else []
             for k, effect in enumerate(effects):
                 daf, peak, daf_max, daf_min = effect_columns(effect)
                 for column, which in ((daf, "peak"), (daf_max, "max"), (daf_min, "min")):
                     dafs = [result.effects[k].daf("coupled", which) for result in results]
                     outputs[column][chunk] = [np.nan if value is None else value for value in dafs]
                 outputs[peak][chunk] = [result.effects[k].peak("coupled") for result in results]
+            for effect in fatigue:
+                k = asked.index(effect)
+                ranges = [fatigue_ranges(result.effects[k]) for result in results]
+                for column, slope in zip(fatigue_columns(effect), SLOPES, strict=True):
+                    outputs[column][chunk] = [np.nan if r.amplification(slope) is None else r.amplification(slope)
+                                              for r in ranges]  # fmt: skip
             done[chunk] = True
             if progress is not None:
                 progress(int(done.sum()), len(cases))

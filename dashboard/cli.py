@@ -494,7 +494,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_model_options(study)
     study.add_argument("--tol", type=_number, default=DEFAULT_TOL, help="iteration tolerance [default: %(default)g]")
     study.add_argument("--csv", type=Path, metavar="PATH", help="write the table (one row per case)")
-    _add_effect_option(study, "the table gains KIND@X_daf (the coupled DAF) and KIND@X_peak (SI units)")
+    _add_effect_option(study, "the table gains KIND@X_daf (the coupled DAF), KIND@X_peak (SI units), and the signed "
+                       "extremes' DAFs KIND@X_daf_max and KIND@X_daf_min")  # fmt: skip
+    study.add_argument("--fatigue", type=_effect, action="append", default=[], metavar="KIND@X",
+                       help="fatigue at a section, repeatable: the table gains KIND@X_fatigue_m3 and _m5, the "
+                       "fatigue amplification for S–N slopes 3 and 5")  # fmt: skip
     _add_cluster_options(study)
 
     figures = commands.add_parser(
@@ -731,6 +735,10 @@ def format_monte_carlo(study) -> str:
     for label, row in study.daf_statistics().items():
         lines.append(f"DAF {label}: mean {row['mean']:.3f}; 5 % {row['p5']:.3f}, median {row['p50']:.3f}, "
                      f"95 % {row['p95']:.3f}")  # fmt: skip
+    for label, row in study.fatigue_statistics().items():
+        section, slope = label.rsplit("_fatigue_m", 1)
+        lines.append(f"Fatigue amplification {section} (m = {slope}): mean {row['mean']:.3f}; 5 % {row['p5']:.3f}, "
+                     f"median {row['p50']:.3f}, 95 % {row['p95']:.3f}")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -823,7 +831,7 @@ def _sweep(args) -> int:
     # sweep() checks every value of every axis before it solves any case
     with study_client(args.workers, args.scheduler) as client:
         table = sweep(values, base, tol=args.tol, progress=_progress_bar(sys.stderr), effects=args.effect,
-                      client=client)  # fmt: skip
+                      client=client, fatigue=args.fatigue)  # fmt: skip
     seconds = time.perf_counter() - started
     if physical:  # a study in physical units tabulates them too; otherwise the contract's columns alone
         add_physical_columns(table, base)
@@ -938,15 +946,18 @@ def _monte_carlo(args, case: Case) -> int:
         raise ValueError("--realisations runs the iterative solve; drop --method monolithic")
     with study_client(args.workers, args.scheduler) as client:
         study = monte_carlo(case, args.realisations, tol=args.tol, max_iterations=args.max_iterations,
-                            progress=_progress_bar(sys.stderr), effects=args.effect, client=client)  # fmt: skip
+                            progress=_progress_bar(sys.stderr), effects=args.effect, client=client,
+                            fatigue=args.fatigue)  # fmt: skip
     if args.csv is not None:
         columns = {"seed": study.seeds, "std_error": study.std_error, "max_error": study.max_error,
                    "converged": study.converged.astype(int), "iterations": study.iterations}  # fmt: skip
         columns.update({f"{label}_daf": values for label, values in study.dafs.items()})
+        columns.update(study.fatigue)
         write_csv(args.csv, columns)
     if args.json:
         emit(json.dumps({"case": case_command(case, {}), **study.statistics(), "daf": study.daf_statistics(),
-                         "scenario": scenario_of(case, args), "version": __version__}, indent=2,
+                         "fatigue": study.fatigue_statistics(), "scenario": scenario_of(case, args),
+                         "version": __version__}, indent=2,
                         ensure_ascii=False))  # fmt: skip
     else:
         emit(format_monte_carlo(study))

@@ -177,3 +177,22 @@ def test_a_signed_daf_is_none_for_a_sign_the_static_loads_never_give():
     history = EffectHistory(effect, 1.1 * static, static, static, static, "test", reference=1.0)
     assert history.daf("coupled", "max") == pytest.approx(1.1)
     assert history.daf("coupled", "min") is None  # the quasi-static minimum is 0: no hogging
+
+
+def test_monte_carlo_and_sweeps_give_the_fatigue_amplifications_distribution(tmp_path):
+    from core.montecarlo import monte_carlo
+    from core.sweep import sweep
+
+    case = Case(vehicle="two-axle", roughness="C").with_own_vehicle()
+    study = monte_carlo(case, 6, fatigue=["moment@20"])
+    alone = [simulate(case.replace(seed=seed), effects=["moment@20"]) for seed in range(6)]
+    from core.fatigue import fatigue_ranges
+
+    expected = [fatigue_ranges(result.effects[0]).amplification(3) for result in alone]
+    np.testing.assert_allclose(study.fatigue["moment@20_fatigue_m3"], expected, rtol=1e-9)
+    assert study.fatigue_statistics()["moment@20_fatigue_m3"]["mean"] == pytest.approx(np.mean(expected))
+    table = sweep({"alpha": [0.05, 0.1]}, case, fatigue=["moment@20"])
+    assert np.all(table["moment@20_fatigue_m5"] > 0.9)
+    done = vbi("run", "--vehicle", "two-axle", "--roughness", "C", "--realisations", "4", "--fatigue", "moment@20",
+               "--json")  # fmt: skip
+    assert done.returncode == 0 and "moment@20_fatigue_m3" in json.loads(done.stdout)["fatigue"]
