@@ -20,7 +20,7 @@ and acceleration are modal sums, and moment, shear and reaction need a beam.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -388,6 +388,8 @@ class DeckEffects:
         of each history ("coupled", "initial", "constant_force", "quasi_static")
     reactions : tuple of EffectHistory, one per support (empty for a bridge without a stiffness model)
     methods : dict kind → how it was computed
+    fatigue : dict S–N slope → ndarray (S,), the bending moment's fatigue amplification at each section
+        (:mod:`core.fatigue`; NaN where the quasi-static moment has no range); empty without moments
     """
 
     sections: np.ndarray
@@ -395,6 +397,7 @@ class DeckEffects:
     lowest: dict
     reactions: tuple
     methods: dict
+    fatigue: dict = field(default_factory=dict)
 
     @property
     def kinds(self) -> tuple[str, ...]:
@@ -427,23 +430,40 @@ class DeckEffects:
         return value / static
 
 
-def deck_effects(result, sections: int = ENVELOPE_SECTIONS) -> DeckEffects:
+def deck_effects(result, sections: int = ENVELOPE_SECTIONS, fatigue: bool = False) -> DeckEffects:
     """Envelopes of every effect along the deck of a finished result (see :class:`DeckEffects`): every
-    section at once, by :class:`SectionEffects`."""
+    section at once, by :class:`SectionEffects`; with ``fatigue``, the moment's fatigue amplification at each
+    section too (rainflow counting, about 1 ms per section's history)."""
     replay = Replay(result)
     bridge, vehicle = result.crossing.bridge, result.crossing.vehicle
     places = np.unique(np.concatenate([np.linspace(0.0, bridge.span, sections), bridge.supports]))
     kinds = ENVELOPE_KINDS if bridge.statics is not None else ("deflection", "acceleration")
     quadrature = section_quadrature(bridge, places) if bridge.statics is not None else None
     on = slice(replay.entry, None)
-    highest, lowest, methods = {}, {}, {}
+    highest, lowest, methods, amplification = {}, {}, {}, {}
     for kind in kinds:
         along = SectionEffects(bridge, kind, places, quadrature)
         histories = along.histories(replay.positions, replay.loads, replay.states, vehicle.static_loads, on)
         highest[kind] = {name: values.max(axis=1) for name, values in histories.items()}
         lowest[kind] = {name: values.min(axis=1) for name, values in histories.items()}
         methods[kind] = along.method
+        if kind == "moment" and fatigue:
+            amplification = _fatigue_along(histories)
     reactions = ()
     if bridge.statics is not None:
         reactions = tuple(replay.effect(Effect("reaction", s, f"reaction@{s:g}")) for s in bridge.statics.supports)
-    return DeckEffects(places, highest, lowest, reactions, methods)
+    return DeckEffects(places, highest, lowest, reactions, methods, amplification)
+
+
+def _fatigue_along(histories: dict) -> dict:
+    """The fatigue amplification at each section, for each S–N slope, from the sections' moment histories."""
+    from .fatigue import SLOPES, cycles, equivalent_range
+
+    amplification = {slope: np.full(len(histories["coupled"]), np.nan) for slope in SLOPES}
+    for index, (coupled, static) in enumerate(zip(histories["coupled"], histories["quasi_static"], strict=True)):
+        tables = cycles(coupled), cycles(static)
+        for slope in SLOPES:
+            below = equivalent_range(tables[1], slope)
+            if below > SIGNIFICANT * np.max(np.abs(histories["quasi_static"])):
+                amplification[slope][index] = equivalent_range(tables[0], slope) / below
+    return amplification

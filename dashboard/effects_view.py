@@ -13,6 +13,7 @@ from bokeh import events
 from bokeh.models import ColumnDataSource, DataRange1d, HoverTool, Range1d, Span
 
 from core.codes import allowances
+from core.codes import eurocode_fatigue as _eurocode_fatigue
 from core.effects import EXTREMES, Effect
 
 from .live import COLORS, FONTS, _figure, _legend, _style
@@ -26,6 +27,11 @@ UNITS = {"moment": (1e-3, "kN·m"), "shear": (1e-3, "kN"), "deflection": (1e3, "
 TITLES = {"moment": "Bending moment (sagging +)", "shear": "Shear force V = dM/dx", "deflection":
           "Deflection (downward +)", "acceleration": "Deck acceleration (downward +)"}  # fmt: skip
 
+
+
+def codes_fatigue(x: float, span: float) -> float:
+    """EN 1991-2's Δφ_fat at section ``x`` of a deck of length ``span``, the joints at its ends."""
+    return _eurocode_fatigue(min(x, span - x))
 
 
 def brief(deck, x: float) -> str:
@@ -70,6 +76,14 @@ def table(deck, x: float, result) -> str:
     allowed = "".join(f"<tr><td>{html.escape(row['code'])} {html.escape(row['clause'])}</td>"
                       f"<td>{html.escape(row['applies_to'])}</td><td>{row['factor']:.2f}</td></tr>"
                       for row in codes["allowances"])  # fmt: skip
+    fatigue = ""
+    if deck.fatigue:
+        values = {slope: deck.fatigue[slope][index] for slope in deck.fatigue}
+        shown = ", ".join(f"m = {slope}: {daf_text(None if not np.isfinite(value) else float(value))}"
+                          for slope, value in values.items())  # fmt: skip
+        fatigue = (f'<p class="vbi-fatigue">Fatigue amplification of the bending moment here (rainflow ranges, '
+                   f"damage-equivalent, coupled ÷ quasi-static): {html.escape(shown)}; EN 1991-2 Δφ_fat "
+                   f"{codes_fatigue(section, result.crossing.bridge.span):.2f} for comparison.</p>")  # fmt: skip
     methods = "; ".join(f"{kind}: {text}" for kind, text in deck.methods.items())
     if "moment" not in deck.kinds:
         methods = ("This bridge's modes come from a file, without a stiffness model: moment, shear and "
@@ -82,6 +96,7 @@ def table(deck, x: float, result) -> str:
 <th>peak coupled (kN)</th><th>ratio</th></tr></thead><tbody>{wheels}</tbody></table>
 <table class="vbi-codes"><caption>What design codes allow ({html.escape(codes["note"])})</caption>
 <tbody>{allowed}</tbody></table>
+{fatigue}
 <p class="vbi-hint">{html.escape(methods)}. Each row is a signed extreme over the crossing (sagging +, hogging −;
 deflection and acceleration downward +; reactions upward +); its DAF is that extreme ÷ the quasi-static one of
 the same sign (the static loads where they stand), blank where the static loads give none.</p>

@@ -162,7 +162,7 @@ def render_report(
     studies = studies or []
     study_figures = {f"study{index}": _figure(plots.study_element(kind, outcome, options))
                      for index, (_, kind, outcome, options) in enumerate(studies)}  # fmt: skip
-    deck = deck_effects(result)
+    deck = deck_effects(result, fatigue=True)
     envelopes = {f"envelope_{kind}": figure for kind, figure in envelope_figures(deck).items()}
     models = {**figures, "gamma": explorer, **study_figures, **envelopes}
     resources = inline_resources(list(models.values()))

@@ -88,7 +88,7 @@ def _read_upload(kind: str, data: bytes, name: str):
 
 def deck(result) -> Outcome:
     """Design effects along the deck of a result (:func:`core.effects.deck_effects`)."""
-    return guarded(deck_effects, result)
+    return guarded(deck_effects, result, fatigue=True)
 
 
 def report(result, options: dict) -> Outcome:

@@ -80,7 +80,22 @@ def test_a_modes_file_bridge_shows_deflection_and_says_why_not_moment(app):
 
 
 def test_a_failing_effects_task_is_a_message_not_a_crash(app, monkeypatch):
-    monkeypatch.setattr(tasks, "deck_effects", lambda result: 1 / 0)
+    monkeypatch.setattr(tasks, "deck_effects", lambda result, **options: 1 / 0)
     app.show_effects = True
     assert app.deck is None
     assert "could not be computed" in app._effects_text.object and "ZeroDivisionError" in app._effects_text.object
+
+
+def test_the_card_gives_the_moments_fatigue_amplification_at_the_section(app):
+    from core.effects import deck_effects, effects_of
+    from core.fatigue import fatigue_ranges
+
+    app.param.update(vehicle_model="two-axle", show_effects=True)
+    text = app._effects_text.object
+    assert "Fatigue amplification of the bending moment here" in text and "Δφ_fat" in text
+    index = app.deck.nearest(app.effect_x)
+    section = float(app.deck.sections[index])
+    ranges = fatigue_ranges(effects_of(app.result, [f"moment@{section!r}"])[0])
+    assert app.deck.fatigue[3][index] == pytest.approx(ranges.amplification(3), rel=1e-9)
+    assert f"m = 3: {ranges.amplification(3):.3f}" in text
+    assert deck_effects(app.result).fatigue == {}  # computed only when asked for
