@@ -147,7 +147,24 @@ CLI_HOSTILE = ("deep-json", "long-field", "nul-byte", "wide-csv")
 
 @pytest.mark.parametrize("hostile", CLI_HOSTILE, ids=CLI_HOSTILE)
 @pytest.mark.parametrize("door", COMMANDS, ids=COMMANDS.keys())
-def test_the_command_line_refuses_a_hostile_file_in_one_line_with_exit_2(tmp_path, door, hostile):
+def test_the_command_line_refuses_a_hostile_file_in_one_line_with_exit_2(tmp_path, capsys, door, hostile):
+    from dashboard.cli import main
+
+    path = tmp_path / f"{hostile}.json"
+    path.write_bytes(HOSTILE[hostile][0])
+    assert main(list(COMMANDS[door](str(path)))) == 2
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("vbi ") and f"{hostile}.json" in lines[0]
+    assert "internal error" not in err and out == ""
+
+
+# Each door and each hostile file once more through a real subprocess: nothing of the test's process helps it.
+DIAGONAL = [(door, CLI_HOSTILE[i % len(CLI_HOSTILE)]) for i, door in enumerate(COMMANDS)]
+
+
+@pytest.mark.parametrize("door, hostile", DIAGONAL, ids=[f"{door}-{hostile}" for door, hostile in DIAGONAL])
+def test_a_hostile_file_through_a_subprocess_is_one_line_and_exit_2(tmp_path, door, hostile):
     path = tmp_path / f"{hostile}.json"
     path.write_bytes(HOSTILE[hostile][0])
     done = vbi(*COMMANDS[door](str(path)))
