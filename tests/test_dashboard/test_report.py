@@ -5,6 +5,7 @@ import re
 import shlex
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from core import Case, __version__, simulate
@@ -143,3 +144,27 @@ def test_a_report_with_realisations_gives_the_dafs_distribution(tmp_path, capsys
     page = out.read_text()
     assert "Coupled DAF over 4 roughness realisations" in page
     assert "moment@20.0" in page
+
+
+def test_the_report_states_ei_every_mode_the_response_point_and_the_signed_effects(tmp_path):
+    import json
+
+    from core.effects import EXTREMES
+
+    out = tmp_path / "assessment.html"
+    assert main(["report", "--spans", "25,32,25", "--vehicle", "five-axle", "--effect", "moment@25",
+                 "--response-point", "12.5", "--out", str(out)]) == 0  # fmt: skip
+    page = out.read_text()
+    case = Case(spans=(25, 32, 25), span=82.0, vehicle="five-axle").with_own_vehicle()
+    bridge = case.bridge()
+    assert f"{bridge.statics.flexural_rigidity:.6g}" in page  # EI, N·m²
+    modes = re.search(r'<table class="vbi-modes">.*?</table>', page, re.S).group()
+    for omega in bridge.frequencies:
+        assert f"<td>{omega / (2 * np.pi):.4g}</td>" in modes
+    heading = page.split("Deflection at the response point, ")[1][:40]
+    assert heading.startswith("x = 12.5 m") and "(midspan)" not in heading
+    for name in EXTREMES["moment"]:
+        assert f"moment@25 (kN·m), {name}" in page
+    scenario = json.loads(html.unescape(re.search(r'<pre id="scenario">(.*?)</pre>', page, re.S).group(1)))
+    assert scenario["effects"] == ["moment@25"] and scenario["response_point_m"] == 12.5
+    assert "as it is: its own masses, frequencies and damping" in page
