@@ -302,9 +302,10 @@ class _Stepper:
     def __call__(self, state: np.ndarray, starts: np.ndarray, h: float, jumps: np.ndarray) -> np.ndarray:
         """The states after steps of width ``h`` from each of ``starts``, ``jumps`` added after each."""
         crossing = self.crossing
-        bridge, vehicle, profile, speed = crossing.bridge, crossing.vehicle, crossing.profile, crossing.speed
+        bridge, vehicle, profile = crossing.bridge, crossing.vehicle, crossing.profile
         stage_times = (starts[:, None] + h * _GAUSS_NODES[None, :]).ravel()
         positions = crossing.positions(stage_times)  # (W, 2k)
+        speed = crossing.wheel_speeds(stage_times)  # (W, 2k)
         count = len(starts)
         shapes = bridge.shape(positions).transpose(2, 1, 0).reshape(count, 2, vehicle.wheels, bridge.modes)
         rates = (speed * bridge.slope(positions)).transpose(2, 1, 0).reshape(count, 2, vehicle.wheels, bridge.modes)
@@ -342,10 +343,9 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
     # Sudden rises under each tyre at its entry become velocity jumps (impulses).
     jumps = np.zeros((steps + 1, size))
     inside: dict[int, list[tuple[float, np.ndarray]]] = {}
-    joint, at = exit_step(crossing.profile)
-    entries = [(wheel, time, crossing.profile.entry_step) for wheel, time in enumerate(vehicle.axle_offsets /
-                                                                                       crossing.speed)]  # fmt: skip
-    exits = [(wheel, time + at / crossing.speed, joint) for wheel, time, _ in entries] if joint else []
+    joint, _ = exit_step(crossing.profile)
+    entries = [(wheel, time, crossing.profile.entry_step) for wheel, time in enumerate(crossing.entry_times())]
+    exits = [(wheel, time, joint) for wheel, time in enumerate(crossing.exit_times())] if joint else []
     for wheel, time, height in entries + exits:
         rise = np.zeros(vehicle.wheels)
         rise[wheel] = height

@@ -12,7 +12,7 @@ import numpy as np
 from . import compiled
 from .batch import Memo, stack
 from .bridge import ModalBridge, modal_recursion
-from .profile import exit_step
+from .profile import Smooth, exit_step
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
 
@@ -33,6 +33,7 @@ POINTS_PER_STATION = 2
 MIN_SAMPLES = 200
 MAX_SAMPLES = 2**21
 MAX_APPROACH = 1000.0  # m
+_LEVEL = (Smooth,)  # the profiles that look the same from either end
 
 
 class Profile(Protocol):
@@ -60,6 +61,9 @@ class Crossing:
         (midspan of the longest span)
     approach : float, m of road before the entry on which the vehicle starts, at rest;
         default the profile's own (a rough approach), else 0. Results start at t = 0.
+    traffic : :class:`core.traffic.Traffic` or None. Several vehicles, each wheel on its own trajectory: then
+        ``vehicle`` is the traffic's stacked model, ``speed`` the fastest any vehicle goes (it sets the grid),
+        and the run starts at t = 0 with every vehicle where the traffic says.
     """
 
     bridge: ModalBridge
@@ -68,12 +72,27 @@ class Crossing:
     speed: float
     response_point: float | None = None
     approach: float | None = None
+    traffic: object = None
 
     def __post_init__(self):
         check_number("speed", self.speed, 0, low_open=True)
+        if self.traffic is not None:
+            if self.approach:
+                raise ValueError("traffic starts where its vehicles stand at t = 0: it takes no approach")
+            object.__setattr__(self, "approach", 0.0)
+            if self.traffic.span != self.bridge.span:
+                raise ValueError(f"the traffic is laid out for a {self.traffic.span:g} m bridge, not this "
+                                 f"{self.bridge.span:g} m one")  # fmt: skip
+            if not self.traffic.one_way and not isinstance(self.profile, _LEVEL):
+                raise ValueError("traffic from both ends needs a level road: a step, a joint or roughness is "
+                                 "laid out for traffic in +x only")  # fmt: skip
         if self.approach is None:
             object.__setattr__(self, "approach", float(getattr(self.profile, "approach", 0.0)))
         check_number("approach", self.approach, 0, MAX_APPROACH)
+        joint, at = exit_step(self.profile)
+        if joint and not math.isclose(at, self.bridge.span, rel_tol=1e-12):
+            raise ValueError(f"the exit joint is at x = {at:g} m; it must be at the bridge's end, "
+                             f"{self.bridge.span:g} m")  # fmt: skip
         if self.response_point is None:
             object.__setattr__(self, "response_point", self.bridge.response_point)
         check_number("response_point", self.response_point, 0, self.bridge.span)
@@ -85,12 +104,34 @@ class Crossing:
 
     @cached_property
     def duration(self) -> float:
-        """Time from the leading wheel's entry to the last wheel's exit (s)."""
+        """Time from the leading wheel's entry to the last wheel's exit (s); the traffic's run."""
+        if self.traffic is not None:
+            return self.traffic.duration
         return (self.bridge.span + self.vehicle.wheelbase) / self.speed
 
     def positions(self, t: np.ndarray) -> np.ndarray:
         """Wheel positions x_l(t) (m), shape (wheels, len(t))."""
+        if self.traffic is not None:
+            return self.traffic.positions(t)
         return self.speed * np.asarray(t)[None, :] - self.vehicle.axle_offsets[:, None]
+
+    def wheel_speeds(self, t: np.ndarray) -> np.ndarray:
+        """Wheel speeds ẋ_l(t) (m/s), shape (wheels, len(t))."""
+        if self.traffic is not None:
+            return self.traffic.wheel_speeds(t)
+        return np.full((self.vehicle.wheels, len(np.atleast_1d(t))), self.speed)
+
+    def entry_times(self) -> np.ndarray:
+        """When each wheel reaches x = 0 (s), inf if never."""
+        if self.traffic is not None:
+            return self.traffic.entry_times()
+        return self.vehicle.axle_offsets / self.speed
+
+    def exit_times(self) -> np.ndarray:
+        """When each wheel reaches x = L (s), inf if never."""
+        if self.traffic is not None:
+            return self.traffic.exit_times()
+        return (self.vehicle.axle_offsets + self.bridge.span) / self.speed
 
     @cached_property
     def static_deflection(self) -> float:
@@ -100,7 +141,10 @@ class Crossing:
         """
         bridge, vehicle = self.bridge, self.vehicle
         key = None if bridge.static_key is None else (bridge.static_key, vehicle.static_key, self.response_point)
-        largest = _STATIC.get(key, lambda: _largest_static(bridge, vehicle, self.response_point))
+        if self.traffic is not None:
+            largest = _largest_static_in_traffic(self)
+        else:
+            largest = _STATIC.get(key, lambda: _largest_static(bridge, vehicle, self.response_point))
         if not largest > 0:
             raise ValueError(
                 f"the static deflection at the response point x = {self.response_point:g} m is zero "
@@ -156,7 +200,9 @@ class Crossing:
         return intervals + 1
 
     def approach_samples(self, time_step: float | None = None) -> int:
-        """Samples on the approach, before the entry, at the grid's step."""
+        """Samples on the approach, before the entry, at the grid's step (none for traffic)."""
+        if not self.approach:
+            return 0
         step = self.duration / (self.sample_count(time_step) - 1)
         return math.ceil(self.approach / self.speed / step - 1e-9)
 
@@ -248,6 +294,21 @@ def _largest_static(bridge: ModalBridge, vehicle: LumpedVehicle, point: float) -
     return float(np.max(np.abs(np.einsum("n,nwk,w->k", at_point, shapes, vehicle.static_loads))))
 
 
+def _largest_static_in_traffic(crossing: Crossing) -> float:
+    """The largest static deflection at the response point under every vehicle's static loads where they
+    stand over the run: sampled finely, and at each instant a wheel is at the point."""
+    traffic, bridge, point = crossing.traffic, crossing.bridge, crossing.response_point
+    at_point = [
+        mover.time_to_travel((point if mover.direction == "+x" else bridge.span - point) + offset - mover.front_axle_m)
+        for vehicle, mover in zip(traffic.vehicles, traffic.movers, strict=True) for offset in vehicle.axle_offsets
+    ]  # fmt: skip
+    t = np.concatenate([np.linspace(0.0, crossing.duration, 4001),
+                        [time for time in at_point if 0 <= time <= crossing.duration]])  # fmt: skip
+    positions = traffic.positions(t)
+    loads = np.broadcast_to(crossing.vehicle.static_loads[:, None], positions.shape)
+    return float(np.max(np.abs(bridge.static_response(point, positions, loads))))
+
+
 def _point_shape(crossing: Crossing) -> np.ndarray:
     """φ_n at the crossing's response point; kept with the static sweep for alike bridges."""
     if getattr(crossing.bridge.shape, "key", None) is None:
@@ -320,11 +381,16 @@ class Grid:
         self.entry = entry  # index of t = 0: the samples before it are the approach
         self.dt = t[:, 1] - t[:, 0]
         bridges = [c.bridge for c in self.crossings]
-        speeds = np.array([c.speed for c in self.crossings])
-        offsets = stack([c.vehicle.axle_offsets for c in self.crossings])
-        self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
+        if any(c.traffic is not None for c in self.crossings):  # each wheel on its own trajectory
+            self.positions = np.stack([c.positions(t[b]) for b, c in enumerate(self.crossings)])  # (B, W, n)
+            rates = np.stack([c.wheel_speeds(t[b]) for b, c in enumerate(self.crossings)])
+        else:  # one speed per crossing and its axle offsets: at once
+            speeds = np.array([c.speed for c in self.crossings])
+            offsets = stack([c.vehicle.axle_offsets for c in self.crossings])
+            self.positions = speeds[:, None, None] * t[:, None, :] - offsets[:, :, None]  # (B, W, n)
+            rates = speeds[:, None, None]
         self.shapes = _per_case([b.shape for b in bridges], self.positions)  # (B, M, W, n)
-        self.shape_rates = speeds[:, None, None, None] * _per_case([b.slope for b in bridges], self.positions)
+        self.shape_rates = rates[:, None] * _per_case([b.slope for b in bridges], self.positions)
         points = {(id(c.bridge), c.response_point): c for c in self.crossings}
         at = {key: _point_shape(c) for key, c in points.items()}
         self.point_shape = stack([at[id(c.bridge), c.response_point] for c in self.crossings])
@@ -334,7 +400,7 @@ class Grid:
         self.bridge_recursion = modal_recursion(frequencies, damping, self.dt, self.modal_masses)
         profiles = [c.profile for c in self.crossings]
         self.elevation = _per_profile(profiles, self.positions, "height")
-        self.elevation_rate = speeds[:, None, None] * _per_profile(profiles, self.positions, "slope")
+        self.elevation_rate = rates * _per_profile(profiles, self.positions, "slope")
         self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt)
         self.initial_loads = self._initial_loads()
 
@@ -387,7 +453,7 @@ class Grid:
         if not rise.any() and not joints[:, 0].any():
             return self.road_loads(self.elevation, self.elevation_rate)
         entered = self.positions >= 0  # the profile's own convention: the step holds from x = 0
-        times = stack([c.vehicle.axle_offsets / c.speed for c in self.crossings])  # (B, W)
+        times = stack([c.entry_times() for c in self.crossings])  # (B, W)
         continuous = self.elevation - rise[:, None, None] * entered
         loads = 0.0
         if rise.any():
@@ -395,8 +461,7 @@ class Grid:
         if joints[:, 0].any():  # the exit joint, the same way, where each wheel reaches it
             at = np.where(joints[:, 0] != 0, joints[:, 1], 0.0)
             continuous = continuous - joints[:, 0, None, None] * (self.positions >= at[:, None, None])
-            speeds = np.array([c.speed for c in self.crossings])
-            exits = times + at[:, None] / speeds[:, None]
+            exits = stack([c.exit_times() for c in self.crossings])
             loads = loads + self.road_loads.steps(self.t, np.broadcast_to(joints[:, :1], times.shape), exits)
         return self.road_loads(continuous, self.elevation_rate) + loads
 

@@ -1,0 +1,190 @@
+"""Several vehicles on the bridge at once: each wheel on a trajectory of its own.
+
+A :class:`Mover` is one vehicle's motion: where its front axle is at t = 0 (measured along its own travel
+from the end it enters by: x = 0 for "+x", x = L for "-x"; negative while it is still on the approach), its
+speed then, and a constant acceleration (negative brakes). A braking vehicle that reaches speed 0 stays
+where it stopped. Each wheel follows its front axle at its axle offset, so wheel l of a vehicle is at
+
+    s_l(t) = s_front(t) − ξ_l  along its travel,   x_l(t) = s_l (for "+x")  or  L − s_l (for "-x").
+
+:class:`Traffic` stacks the vehicles into one lumped model (block-diagonal: they interact only through the
+bridge) and gives every wheel's x(t) and ẋ(t), which :class:`core.crossing.Crossing` takes in place of one
+speed and the axle offsets. The braking here is kinematics only (no load transfer between axles) and the
+braking forces on the deck itself are not modelled.
+
+The run starts at t = 0 and ends when the last axle of the last vehicle has left the bridge, or at
+``duration``. y_st is then the largest static deflection at the response point under every vehicle's static
+loads where they stand over the run, and ε(t) = (y − y_in)/y_st over the whole run.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from .validation import check_choice, check_number
+from .vehicle import LumpedVehicle
+
+DIRECTIONS = ("+x", "-x")
+MAX_DECELERATION = 10.0  # m/s²: about what tyres on dry asphalt can deliver (μ ≈ 1)
+MAX_VEHICLES = 20
+
+
+@dataclass(frozen=True)
+class Mover:
+    """One vehicle's motion (see the module).
+
+    Attributes
+    ----------
+    front_axle_m : float, m along its travel from its entry at t = 0, at most 0 (it starts off the bridge)
+    speed_m_per_s : float, m/s at t = 0, ≥ 0
+    acceleration_m_per_s2 : float, m/s², −10 to 10 (negative brakes)
+    direction : "+x" (enters at x = 0) or "-x" (enters at x = L)
+    """
+
+    front_axle_m: float = 0.0
+    speed_m_per_s: float = 25.0
+    acceleration_m_per_s2: float = 0.0
+    direction: str = "+x"
+
+    def __post_init__(self):
+        check_number("front_axle_m", self.front_axle_m, -10_000.0, 0.0)
+        check_number("speed_m_per_s", self.speed_m_per_s, 0.0, 150.0)
+        check_number("acceleration_m_per_s2", self.acceleration_m_per_s2, -MAX_DECELERATION, MAX_DECELERATION)
+        check_choice("direction", self.direction, DIRECTIONS)
+        if self.speed_m_per_s == 0 and self.acceleration_m_per_s2 <= 0:
+            raise ValueError("a vehicle with speed_m_per_s = 0 needs a positive acceleration_m_per_s2 to move")
+
+    @property
+    def stops_at(self) -> float:
+        """The time it comes to rest (s); inf if it never does."""
+        a = self.acceleration_m_per_s2
+        return self.speed_m_per_s / -a if a < 0 else math.inf
+
+    def travelled(self, t: np.ndarray) -> np.ndarray:
+        """Distance along its travel since t = 0 (m)."""
+        t = np.minimum(np.asarray(t, dtype=float), self.stops_at)
+        return self.speed_m_per_s * t + 0.5 * self.acceleration_m_per_s2 * t**2
+
+    def speed(self, t: np.ndarray) -> np.ndarray:
+        """Speed along its travel (m/s), 0 once stopped."""
+        t = np.asarray(t, dtype=float)
+        return np.where(t < self.stops_at, self.speed_m_per_s + self.acceleration_m_per_s2 * t, 0.0)
+
+    def time_to_travel(self, distance: float) -> float:
+        """When it has travelled ``distance`` (m) since t = 0; inf if it stops first."""
+        v, a = self.speed_m_per_s, self.acceleration_m_per_s2
+        if distance <= 0:
+            return 0.0
+        if a == 0:
+            return distance / v
+        if a < 0 and distance > v * v / (-2 * a):
+            return math.inf
+        return (-v + math.sqrt(v * v + 2 * a * distance)) / a
+
+
+@dataclass(frozen=True, eq=False)
+class Traffic:
+    """Vehicles and their motions on a bridge of ``span`` m; one stacked model of all their wheels.
+
+    Wheels are numbered vehicle by vehicle, front axle first.
+    """
+
+    vehicles: tuple[LumpedVehicle, ...]
+    movers: tuple[Mover, ...]
+    span: float
+    duration_s: float | None = None
+
+    def __post_init__(self):
+        if not 1 <= len(self.vehicles) <= MAX_VEHICLES:
+            raise ValueError(f"traffic has {len(self.vehicles)} vehicles; expected 1 to {MAX_VEHICLES}")
+        if len(self.movers) != len(self.vehicles):
+            raise ValueError(f"traffic has {len(self.vehicles)} vehicles and {len(self.movers)} motions")
+        check_number("span", self.span, 0, low_open=True)
+        self._refuse_overlaps()
+        if self.duration_s is not None:
+            check_number("duration_s", self.duration_s, 0, 3600, low_open=True)
+        elif not math.isfinite(self.natural_duration):
+            raise ValueError("a vehicle stops before it has left the bridge: give duration_s, the run's length")
+
+    def _refuse_overlaps(self) -> None:
+        """Two vehicles of one direction may not overlap at t = 0."""
+        for direction in DIRECTIONS:
+            spans = sorted((m.front_axle_m - v.wheelbase, m.front_axle_m, i) for i, (v, m) in
+                           enumerate(zip(self.vehicles, self.movers, strict=True)) if m.direction == direction)
+            for (_, front, i), (next_rear, _, j) in zip(spans, spans[1:]):  # noqa: B905
+                if next_rear <= front:
+                    raise ValueError(f"traffic: vehicles {i + 1} and {j + 1} overlap at t = 0 (front axle at "
+                                     f"{front:g} m, the next one's rear axle at {next_rear:g} m)")  # fmt: skip
+
+    @property
+    def natural_duration(self) -> float:
+        """When the last axle of the last vehicle has left the bridge (s); inf if one stops on it."""
+        return max(m.time_to_travel(self.span + v.wheelbase - m.front_axle_m)
+                   for v, m in zip(self.vehicles, self.movers, strict=True))  # fmt: skip
+
+    @property
+    def duration(self) -> float:
+        return self.natural_duration if self.duration_s is None else self.duration_s
+
+    @property
+    def top_speed(self) -> float:
+        """The fastest any vehicle goes during the run (m/s)."""
+        return max(max(m.speed_m_per_s, float(m.speed(self.duration)))
+                   for m in self.movers)  # fmt: skip
+
+    def vehicle(self) -> LumpedVehicle:
+        """Every vehicle in one lumped model: block-diagonal, the wheels in order. Its axle offsets are the
+        wheels' distances behind the first wheel at t = 0 along the first vehicle's travel, clipped at 0 (they
+        describe no motion: :meth:`positions` does)."""
+        parts = self.vehicles
+        start = np.concatenate([m.front_axle_m - v.axle_offsets for v, m in zip(parts, self.movers, strict=True)])
+        offsets = np.maximum(start[0] - start, 0.0)
+        offsets[0] = 0.0
+        return LumpedVehicle(
+            mass=linalg.block_diag(*(v.mass for v in parts)),
+            damping=linalg.block_diag(*(v.damping for v in parts)),
+            stiffness=linalg.block_diag(*(v.stiffness for v in parts)),
+            contact=linalg.block_diag(*(v.contact for v in parts)),
+            tyre_stiffness=np.concatenate([v.tyre_stiffness for v in parts]),
+            tyre_damping=np.concatenate([v.tyre_damping for v in parts]),
+            axle_offsets=offsets,
+            static_loads=np.concatenate([v.static_loads for v in parts]),
+            name=" + ".join(v.name for v in parts),
+        )
+
+    def _along(self, t: np.ndarray, rate: bool) -> np.ndarray:
+        rows = []
+        for v, m in zip(self.vehicles, self.movers, strict=True):
+            if rate:
+                sign = 1.0 if m.direction == "+x" else -1.0
+                rows.append(np.broadcast_to(sign * m.speed(t), (v.wheels, len(t))))
+            else:
+                along = m.front_axle_m + m.travelled(t)[None, :] - v.axle_offsets[:, None]
+                rows.append(along if m.direction == "+x" else self.span - along)
+        return np.concatenate(rows)
+
+    def positions(self, t: np.ndarray) -> np.ndarray:
+        """x of every wheel (wheels, len(t)), m from the bridge's x = 0."""
+        return self._along(np.asarray(t, dtype=float), rate=False)
+
+    def wheel_speeds(self, t: np.ndarray) -> np.ndarray:
+        """ẋ of every wheel (wheels, len(t)), m/s (negative for "-x" traffic)."""
+        return self._along(np.asarray(t, dtype=float), rate=True)
+
+    def entry_times(self) -> np.ndarray:
+        """When each wheel reaches the bridge (s), inf if never."""
+        return np.concatenate([[m.time_to_travel(offset - m.front_axle_m) for offset in v.axle_offsets]
+                               for v, m in zip(self.vehicles, self.movers, strict=True)])  # fmt: skip
+
+    def exit_times(self) -> np.ndarray:
+        """When each wheel leaves the bridge (s), inf if never."""
+        return np.concatenate([[m.time_to_travel(self.span + offset - m.front_axle_m) for offset in v.axle_offsets]
+                               for v, m in zip(self.vehicles, self.movers, strict=True)])  # fmt: skip
+
+    @property
+    def one_way(self) -> bool:
+        return all(m.direction == "+x" for m in self.movers)

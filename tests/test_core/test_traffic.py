@@ -1,0 +1,120 @@
+"""Several vehicles at once (core.traffic): each wheel on its own trajectory through the grid and both routes."""
+
+import numpy as np
+import pytest
+from scipy import linalg
+
+from core import Case
+from core.crossing import Crossing
+from core.profile import Smooth, Step
+from core.simulate import simulate_crossing
+from core.traffic import Mover, Traffic
+from core.vehicle import LumpedVehicle
+
+SPEED = 25.0
+
+
+def truck(kind="five-axle"):
+    return Case(vehicle=kind).with_own_vehicle().vehicle_model()
+
+
+def stacked(vehicles, gaps):
+    """The vehicles one behind another as one block-diagonal model with its axle offsets: the old path."""
+    offsets, behind = [], 0.0
+    for vehicle, gap in zip(vehicles, (0.0, *gaps), strict=True):
+        behind += gap if offsets else 0.0
+        offsets.append(behind + vehicle.axle_offsets)
+        behind += vehicle.wheelbase
+    return LumpedVehicle(
+        mass=linalg.block_diag(*(v.mass for v in vehicles)), damping=linalg.block_diag(*(v.damping for v in vehicles)),
+        stiffness=linalg.block_diag(*(v.stiffness for v in vehicles)),
+        contact=linalg.block_diag(*(v.contact for v in vehicles)),
+        tyre_stiffness=np.concatenate([v.tyre_stiffness for v in vehicles]),
+        tyre_damping=np.concatenate([v.tyre_damping for v in vehicles]), axle_offsets=np.concatenate(offsets),
+        static_loads=np.concatenate([v.static_loads for v in vehicles]), name="platoon",
+    )  # fmt: skip
+
+
+def platoon_traffic(vehicles, gaps, span):
+    movers, front = [], 0.0
+    for i, vehicle in enumerate(vehicles):
+        movers.append(Mover(front_axle_m=front, speed_m_per_s=SPEED))
+        if i < len(gaps):
+            front -= vehicle.wheelbase + gaps[i]
+    return Traffic(tuple(vehicles), tuple(movers), span)
+
+
+def in_traffic(bridge, traffic, profile=None, point=None):
+    return Crossing(bridge, traffic.vehicle(), profile or Smooth(), traffic.top_speed, point, traffic=traffic)
+
+
+@pytest.mark.parametrize("method", ["iterative", "monolithic"])
+@pytest.mark.parametrize("road", ["smooth", "step"])
+def test_a_platoon_at_one_speed_gives_the_block_diagonal_vehicles_numbers(method, road):
+    bridge = Case(modes=5).bridge()
+    vehicles, gaps = (truck("two-axle"), truck("five-axle")), (10.0,)
+    profile = Smooth() if road == "smooth" else Step(0.01)
+    old = simulate_crossing(Crossing(bridge, stacked(vehicles, gaps), profile, SPEED), method=method, tol=1e-9)
+    new = simulate_crossing(in_traffic(bridge, platoon_traffic(vehicles, gaps, bridge.span), profile), method=method,
+                            tol=1e-9)  # fmt: skip
+    assert new.t.shape == old.t.shape and new.static_deflection == pytest.approx(old.static_deflection, rel=1e-6)
+    scale = np.abs(old.load_coupled).max()
+    np.testing.assert_allclose(new.load_coupled, old.load_coupled, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(new.y_coupled * new.static_deflection, old.y_coupled * old.static_deflection,
+                               rtol=0, atol=1e-9 * old.static_deflection)  # fmt: skip
+
+
+def test_the_same_truck_from_either_end_gives_the_mirrored_response():
+    bridge = Case(modes=5).bridge()
+    vehicle = truck()
+    forward = Traffic((vehicle,), (Mover(0.0, SPEED, 0.0, "+x"),), bridge.span)
+    backward = Traffic((vehicle,), (Mover(0.0, SPEED, 0.0, "-x"),), bridge.span)
+    for point, mirrored in ((bridge.span / 2, bridge.span / 2), (bridge.span / 4, 3 * bridge.span / 4)):
+        one = simulate_crossing(in_traffic(bridge, forward, point=point), tol=1e-10)
+        other = simulate_crossing(in_traffic(bridge, backward, point=mirrored), tol=1e-10)
+        np.testing.assert_allclose(other.y_coupled, one.y_coupled, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(other.load_coupled, one.load_coupled, rtol=0, atol=1e-6 * vehicle.weight)
+
+
+def test_two_trucks_meeting_are_solved_alike_by_both_routes():
+    bridge = Case(modes=5).bridge()
+    traffic = Traffic((truck("two-axle"), truck()), (Mover(0.0, SPEED), Mover(-5.0, 20.0, 0.0, "-x")), bridge.span)
+    crossing = in_traffic(bridge, traffic)
+    iterative, monolithic = simulate_crossing(crossing, tol=1e-9), simulate_crossing(crossing, method="monolithic")
+    assert iterative.converged
+    scale = np.abs(monolithic.y_coupled).max()
+    np.testing.assert_allclose(iterative.y_coupled, monolithic.y_coupled, rtol=0, atol=1e-4 * scale)
+
+
+def test_a_braking_truck_stops_where_the_kinematics_say_and_stays():
+    mover = Mover(0.0, 20.0, -4.0)
+    assert mover.stops_at == pytest.approx(5.0) and mover.travelled(np.array([5.0, 9.0])) == pytest.approx([50, 50])
+    assert mover.time_to_travel(50.0) == pytest.approx(5.0) and mover.time_to_travel(50.1) == np.inf
+    bridge = Case(span=60.0).bridge()
+    vehicle = truck("two-axle")
+    with pytest.raises(ValueError, match="give duration_s"):
+        Traffic((vehicle,), (mover,), bridge.span)
+    traffic = Traffic((vehicle,), (mover,), bridge.span, duration_s=8.0)
+    result = simulate_crossing(in_traffic(bridge, traffic), tol=1e-9)
+    positions = traffic.positions(result.t)
+    assert positions[0, -1] == pytest.approx(50.0) and result.converged
+    still = result.t > 6.0
+    assert np.ptp(positions[:, still], axis=1) == pytest.approx([0, 0])
+
+
+@pytest.mark.parametrize("movers, words", [
+    (lambda: (Mover(0.0, 20.0), Mover(-3.0, 20.0)), "overlap at t = 0"),
+    (lambda: (Mover(0.0, 0.0, 0.0),), "needs a positive acceleration"),
+    (lambda: (Mover(0.0, 20.0, -12.0),), "acceleration_m_per_s2 = -12 is out of range"),
+], ids=["overlapping", "no-speed", "too-hard-braking"])  # fmt: skip
+def test_bad_traffic_is_refused_by_name(movers, words):
+    with pytest.raises(ValueError, match=words):
+        built = movers()
+        Traffic(tuple(truck("two-axle") for _ in built), built, 40.0)
+
+
+def test_traffic_from_both_ends_needs_a_level_road():
+    bridge = Case().bridge()
+    traffic = Traffic((truck(),), (Mover(0.0, SPEED, 0.0, "-x"),), bridge.span)
+    with pytest.raises(ValueError, match="needs a level road"):
+        in_traffic(bridge, traffic, Step(0.01))
