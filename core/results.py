@@ -178,6 +178,11 @@ class Result:
         for history in self.effects:
             for name in HISTORIES:
                 columns[f"{history.effect.label}_{name}"] = getattr(history, name)
+        traffic = self.crossing.traffic
+        if traffic is not None:  # each vehicle's front axle along its travel, and its speed
+            for number, mover in enumerate(traffic.movers, start=1):
+                columns[f"x_{number}"] = mover.front_axle_m + mover.travelled(self.t)
+                columns[f"speed_{number}"] = mover.speed(self.t)
         return columns
 
     def effect(self, label: str):
@@ -192,11 +197,18 @@ class Result:
         """Per axle: the static load and the peak coupled and initial loads over the crossing (kN), and their
         ratios to the static load."""
         rows = []
-        for axle, static in enumerate(self.crossing.vehicle.static_loads):
-            coupled, initial = float(np.max(self.load_coupled[axle])), float(np.max(self.load_initial[axle]))
-            rows.append({"axle": axle + 1, "static_kN": float(static) / 1e3, "peak_coupled_kN": coupled / 1e3,
-                         "peak_initial_kN": initial / 1e3, "ratio_coupled": coupled / static,
-                         "ratio_initial": initial / static})  # fmt: skip
+        traffic = self.crossing.traffic
+        owners = [(1, axle) for axle in range(1, self.crossing.vehicle.wheels + 1)] if traffic is None else [
+            (number, axle) for number, vehicle in enumerate(traffic.vehicles, start=1)
+            for axle in range(1, vehicle.wheels + 1)]  # fmt: skip
+        for wheel, static in enumerate(self.crossing.vehicle.static_loads):
+            coupled, initial = float(np.max(self.load_coupled[wheel])), float(np.max(self.load_initial[wheel]))
+            row = {"axle": wheel + 1, "static_kN": float(static) / 1e3, "peak_coupled_kN": coupled / 1e3,
+                   "peak_initial_kN": initial / 1e3, "ratio_coupled": coupled / static,
+                   "ratio_initial": initial / static}  # fmt: skip
+            if traffic is not None:  # wheels through the traffic, vehicle by vehicle; and each vehicle's own axle
+                row.update({"wheel": wheel + 1, "vehicle": owners[wheel][0], "axle": owners[wheel][1]})
+            rows.append(row)
         return rows
 
     def code_comparison(self) -> dict | None:

@@ -31,6 +31,7 @@ def simulate(
     time_step: float | None = None,
     memory_budget: int | None = None,
     effects=(),
+    traffic=None,
 ) -> Result:
     """Simulate a non-dimensional :class:`Case` (default: the paper's Fig. 4 case).
 
@@ -55,11 +56,14 @@ def simulate(
         section in m from the entry (a support, for a reaction), e.g. ``("moment@20", "reaction@0")``.
         ``Result.effects`` then holds each one's coupled, initial-load, constant-force and
         quasi-static histories, peaks and DAFs (:class:`core.effects.EffectHistory`).
+    traffic : :class:`core.crossing.Crossing` of the case's bridge and road with traffic on it (see
+        :func:`core.traffic.platoon`), optional; solved instead of the case's single vehicle
     """
     case = Case() if case is None else case
     if not isinstance(case, Case):
         raise ValueError(f"case = {case!r} is not a Case")
-    result = simulate_crossing(case.crossing(), method, tol, max_iterations=max_iterations, update=update,
+    crossing = case.crossing() if traffic is None else traffic
+    result = simulate_crossing(crossing, method, tol, max_iterations=max_iterations, update=update,
                                time_step=time_step, memory_budget=memory_budget, effects=effects)  # fmt: skip
     verdict = guideline(case.alpha, case.gamma, case.kappa, case.zeta_v, case.zeta_b, case.bump, case.beyond_paper)
     return Result(**{**result.__dict__, "case": case, "guideline": verdict})

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg
 
-from .validation import check_choice, check_number
+from .validation import check_choice, check_integer, check_number
 from .vehicle import LumpedVehicle
 
 DIRECTIONS = ("+x", "-x")
@@ -188,3 +188,24 @@ class Traffic:
     @property
     def one_way(self) -> bool:
         return all(m.direction == "+x" for m in self.movers)
+
+
+MAX_GAP = 1000.0  # m
+
+
+def platoon(case, count: int, gap_m: float = 0.0, acceleration: float = 0.0, duration_s: float | None = None):
+    """The :class:`core.crossing.Crossing` of ``count`` copies of ``case``'s vehicle, ``gap_m`` from one vehicle's
+    rear axle to the next one's front axle, all at the case's speed and ``acceleration`` (m/s²), the first one's
+    front axle at the entry at t = 0, over the case's bridge and road (whose approach must be level)."""
+    count = check_integer("platoon", count, 1, MAX_VEHICLES)
+    gap_m = check_number("gap_m", gap_m, 0, MAX_GAP)
+    from .crossing import Crossing
+
+    single = case.crossing()
+    if single.approach:
+        raise ValueError("a platoon starts with its vehicles on the level approach: drop the rough approach")
+    vehicle = single.vehicle
+    movers = tuple(Mover(-i * (vehicle.wheelbase + gap_m), single.speed, acceleration) for i in range(count))
+    traffic = Traffic((vehicle,) * count, movers, single.bridge.span, duration_s)
+    return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
+                    traffic=traffic)  # fmt: skip

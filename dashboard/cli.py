@@ -37,6 +37,7 @@ from dashboard.summaries import (
     format_monte_carlo,
     format_summary,
     format_sweep,
+    traffic_summary,
 )
 
 EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
@@ -186,6 +187,15 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(option, type=_number, default=None, help=f"{text} [default: {default:.6g}]")
     parser.add_argument("--modes", type=_integer, default=None,
                         help=f"number of bridge modes, 1–20 [default: {defaults.modes}]")  # fmt: skip
+    parser.add_argument("--platoon", type=_integer, default=None, metavar="N",
+                        help="N copies of the vehicle one behind another, all at the same speed, 1–20 [default: 1]")
+    parser.add_argument("--gap-m", type=_number, default=None, metavar="G",
+                        help="with --platoon: metres from one vehicle's rear axle to the next one's front axle, "
+                        "0–1000")  # fmt: skip
+    parser.add_argument("--acceleration", type=_number, default=None, metavar="A",
+                        help="the vehicle's (or platoon's) constant acceleration (m/s², −10 to 10; negative "
+                        "brakes, and a vehicle that stops stays where it is); braking is kinematics only, with no "
+                        "load transfer between axles [default: 0]")  # fmt: skip
     parser.add_argument("--method", choices=METHODS, default=None,
                         help="coupling route [default: iterative, or the scenario's]")  # fmt: skip
     parser.add_argument("--tol", type=_number, default=None,
@@ -261,7 +271,7 @@ MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", 
 # seen as given even when its value equals the default.
 CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
               *(o[2:].replace("-", "_") for o in BRIDGE_OPTIONS), "modes", *MODEL_DEFAULTS, "vehicle_file", "spans",
-              "modes_file", "profile_file", "response_point")  # fmt: skip
+              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration")  # fmt: skip
 
 
 def given_case_options(args) -> list[str]:
@@ -617,10 +627,24 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
     write_atomically(path, write)
 
 
+def traffic_of(args, case: Case):
+    """The crossing of --platoon, --gap-m and --acceleration over the case's bridge and road, or None."""
+    from core.traffic import platoon
+
+    count, gap, acceleration = (getattr(args, name, None) for name in ("platoon", "gap_m", "acceleration"))
+    if gap is not None and (count or 1) < 2:
+        raise ValueError("--gap-m is the gap between the vehicles of a platoon: give --platoon N (N ≥ 2) too")
+    if count is None and acceleration is None:
+        return None
+    if count is not None and count >= 2 and gap is None:
+        raise ValueError(f"--platoon {count} needs --gap-m, the gap from one vehicle's rear axle to the next's front")
+    return platoon(case, count or 1, gap or 0.0, acceleration or 0.0)
+
+
 def _simulate(args, case: Case) -> Result:
     effects = [*args.effect, *(label for label in args.fatigue if label not in args.effect)]
     return simulate(case, args.method, args.tol, max_iterations=args.max_iterations, update=args.update,
-                    effects=effects)  # fmt: skip
+                    effects=effects, traffic=traffic_of(args, case))  # fmt: skip
 
 
 def _report(args) -> int:
@@ -782,7 +806,8 @@ def _run(args) -> int:
     if args.csv is not None:
         write_csv(args.csv, result.histories())
     if args.json:
-        summary = {**result.summary(), "fatigue": [ranges.summary() for ranges in fatigue_of(result, args)],
+        summary = {**result.summary(), "traffic": traffic_summary(result),
+                   "fatigue": [ranges.summary() for ranges in fatigue_of(result, args)],
                    "scenario": scenario_of(result.case, args), "version": __version__}  # fmt: skip
         emit(json.dumps(summary, indent=2, ensure_ascii=False))
     else:
@@ -793,6 +818,8 @@ def _run(args) -> int:
 def _monte_carlo(args, case: Case) -> int:
     from core.montecarlo import monte_carlo
 
+    if traffic_of(args, case) is not None:
+        raise ValueError("--realisations studies one vehicle at one speed: drop --platoon and --acceleration")
     if args.method != "iterative":
         raise ValueError("--realisations runs the iterative solve; drop --method monolithic")
     with study_client(args.workers, args.scheduler) as client:

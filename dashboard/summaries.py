@@ -43,6 +43,38 @@ def format_fatigue(result: Result, fatigue: list) -> list[str]:
     return lines
 
 
+def traffic_summary(result: Result) -> dict | None:
+    """The traffic a result ran, for JSON: each vehicle's model, start, speed and acceleration; None for one
+    vehicle at one speed."""
+    traffic = result.crossing.traffic
+    if traffic is None:
+        return None
+    return {"vehicles": [{"vehicle": number, "model": vehicle.name, "axles": vehicle.wheels,
+                          "front_axle_m": mover.front_axle_m, "speed_m_per_s": mover.speed_m_per_s,
+                          "acceleration_m_per_s2": mover.acceleration_m_per_s2, "direction": mover.direction}
+                         for number, (vehicle, mover) in enumerate(zip(traffic.vehicles, traffic.movers, strict=True),
+                                                                   start=1)],
+            "duration_s": traffic.duration,
+            "braking": "kinematics only: no load transfer between axles; the braking forces on the deck are not "
+                       "modelled"}  # fmt: skip
+
+
+def traffic_lines(result: Result) -> list[str]:
+    traffic = result.crossing.traffic
+    if traffic is None:
+        return []
+    first = traffic.movers[0]
+    movers, vehicles = traffic.movers, traffic.vehicles
+    gaps = [f"{movers[i].front_axle_m - movers[i + 1].front_axle_m - vehicles[i + 1].wheelbase:g}"
+            for i in range(len(movers) - 1)]  # fmt: skip
+    line = (f"Traffic    {len(traffic.vehicles)} vehicle(s) at {first.speed_m_per_s:.3g} m/s"
+            + (f", gaps {', '.join(gaps)} m" if gaps else "")
+            + (f", acceleration {first.acceleration_m_per_s2:g} m/s² (kinematics only: no load transfer between "
+               "axles)" if first.acceleration_m_per_s2 else "")
+            + f"; the run lasts {traffic.duration:.3g} s; y_st under all of them where they stand")
+    return [line]
+
+
 def format_summary(result: Result, fatigue: list = ()) -> str:
     """A short human-readable report of a result."""
     case = result.case
@@ -69,6 +101,7 @@ def format_summary(result: Result, fatigue: list = ()) -> str:
             else []
         ),
         *([f"Vehicle    {scaling_words(case)}"] if case.vehicle != "sdof" else []),
+        *traffic_lines(result),
         f"Error      σ_ε = {_percent(result.std_error)}, max|ε| = {_percent(result.max_error)}",
         f"Verdict    interaction is {verdict} (σ_ε {comparison} {_percent(THRESHOLD)})",
         f"Guideline  the paper's guideline says {guide_says} ({guide.reason}); it {agreement}",
@@ -85,9 +118,14 @@ def format_summary(result: Result, fatigue: list = ()) -> str:
 
 def format_wheel_loads(result: Result) -> list[str]:
     """One line per axle: the static load, and the peak coupled and initial loads with their ratios."""
-    return [f"{'Wheels' if row['axle'] == 1 else '':11s}axle {row['axle']}: static {row['static_kN']:.1f} kN; peak "
+    rows = result.wheel_loads()
+    return [f"{'Wheels' if i == 0 else '':11s}{_wheel_name(row)}: static {row['static_kN']:.1f} kN; peak "
             f"{row['peak_coupled_kN']:.1f} kN coupled (×{row['ratio_coupled']:.3f}), {row['peak_initial_kN']:.1f} kN "
-            f"on the rigid road (×{row['ratio_initial']:.3f})" for row in result.wheel_loads()]  # fmt: skip
+            f"on the rigid road (×{row['ratio_initial']:.3f})" for i, row in enumerate(rows)]  # fmt: skip
+
+
+def _wheel_name(row: dict) -> str:
+    return f"vehicle {row['vehicle']} axle {row['axle']}" if "vehicle" in row else f"axle {row['axle']}"
 
 
 

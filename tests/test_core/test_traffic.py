@@ -118,3 +118,39 @@ def test_traffic_from_both_ends_needs_a_level_road():
     traffic = Traffic((truck(),), (Mover(0.0, SPEED, 0.0, "-x"),), bridge.span)
     with pytest.raises(ValueError, match="needs a level road"):
         in_traffic(bridge, traffic, Step(0.01))
+
+
+def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from core import simulate
+    from core.traffic import platoon
+
+    root = Path(__file__).resolve().parents[2]
+
+    def vbi(*arguments):
+        return subprocess.run([sys.executable, "-m", "dashboard", "run", *arguments], capture_output=True, text=True,
+                              cwd=root, timeout=120)  # fmt: skip
+
+    csv = tmp_path / "platoon.csv"
+    done = vbi("--vehicle", "five-axle", "--platoon", "3", "--gap-m", "10", "--json", "--csv", str(csv))
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    case = Case(vehicle="five-axle").with_own_vehicle()
+    expected = simulate(case, traffic=platoon(case, 3, 10.0))
+    assert summary["std_error"] == pytest.approx(expected.std_error, rel=1e-9)
+    assert [(row["vehicle"], row["axle"]) for row in summary["wheel_loads"]][4:7] == [(1, 5), (2, 1), (2, 2)]
+    assert len(summary["traffic"]["vehicles"]) == 3 and "kinematics only" in summary["traffic"]["braking"]
+    header = csv.read_text().splitlines()[0].split(",")
+    assert {"x_1", "speed_1", "x_3", "speed_3", "P_coupled_15"} <= set(header)
+    braking = vbi("--vehicle", "two-axle", "--acceleration", "-3")
+    assert braking.returncode == 0 and "acceleration -3 m/s² (kinematics only" in braking.stdout
+    for bad, words in ((["--platoon", "2"], "needs --gap-m"), (["--gap-m", "5"], "give --platoon N"),
+                       (["--platoon", "30", "--gap-m", "5"], "platoon = 30 is out of range"),
+                       (["--platoon", "2", "--gap-m", "-1"], "gap_m = -1 is out of range"),
+                       (["--acceleration", "-12"], "acceleration_m_per_s2 = -12 is out of range")):  # fmt: skip
+        refused = vbi(*bad)
+        assert refused.returncode == 2 and words in refused.stderr, refused.stderr
