@@ -65,7 +65,7 @@ def traffic_lines(result: Result) -> list[str]:
         return []
     first = traffic.movers[0]
     movers, vehicles = traffic.movers, traffic.vehicles
-    gaps = [f"{movers[i].front_axle_m - movers[i + 1].front_axle_m - vehicles[i + 1].wheelbase:g}"
+    gaps = [f"{movers[i].front_axle_m - movers[i + 1].front_axle_m - vehicles[i].wheelbase:g}"
             for i in range(len(movers) - 1)]  # fmt: skip
     line = (f"Traffic    {len(traffic.vehicles)} vehicle(s) at {first.speed_m_per_s:.3g} m/s"
             + (f", gaps {', '.join(gaps)} m" if gaps else "")
