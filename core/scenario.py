@@ -22,6 +22,7 @@ A scenario round-trips through JSON and TOML with the same keys::
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -35,6 +36,63 @@ from .validation import check_choice, check_number, known_keys
 from .vehicle_file import VehicleSpec, spec_from_dict
 
 MAX_BYTES = 10_000_000
+
+
+@dataclass(frozen=True)
+class TrafficEntry:
+    """One vehicle of a scenario's ``traffic`` list: the vehicle as the top-level ``vehicle`` object gives it (a
+    library model or a file, as it is unless its mass, bounce frequency or damping are given), and its motion
+    (:class:`core.traffic.Mover`)."""
+
+    model: str = "five-axle"
+    vehicle_file: VehicleSpec | None = None
+    mass_kg: float | None = None
+    bounce_frequency_hz: float | None = None
+    bounce_damping: float | None = None
+    front_axle_m: float = 0.0
+    speed_m_per_s: float = 25.0
+    acceleration_m_per_s2: float = 0.0
+    direction: str = "+x"
+
+    def vehicle(self, gravity: float):
+        """The lumped model: the library's or the file's, scaled only to what is given."""
+        from .vehicles import VEHICLES, bounce_mode, scaled, total_mass
+        from .vehicles import vehicle as library
+
+        if self.vehicle_file is not None:
+            own = self.vehicle_file.model(gravity)
+        elif self.model == "sdof":
+            missing = [k for k in ("mass_kg", "bounce_frequency_hz", "bounce_damping") if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"traffic: the sprung mass has no model of its own; give its {', '.join(missing)}")
+            from .vehicle import LumpedVehicle
+
+            return LumpedVehicle.sdof(self.mass_kg, 2 * math.pi * self.bounce_frequency_hz, self.bounce_damping,
+                                      gravity)  # fmt: skip
+        else:
+            check_choice("traffic vehicle model", self.model, tuple(VEHICLES))
+            own = library(self.model, gravity)
+        if self.mass_kg is None and self.bounce_frequency_hz is None and self.bounce_damping is None:
+            return own
+        mode = bounce_mode(own)
+        return scaled(own, total_mass(own) if self.mass_kg is None else self.mass_kg,
+                      mode.frequency if self.bounce_frequency_hz is None else 2 * math.pi * self.bounce_frequency_hz,
+                      mode.damping_ratio if self.bounce_damping is None else self.bounce_damping)  # fmt: skip
+
+    def mover(self):
+        from .traffic import Mover
+
+        return Mover(self.front_axle_m, self.speed_m_per_s, self.acceleration_m_per_s2, self.direction)
+
+    def to_dict(self) -> dict:
+        vehicle = {"model": "file" if self.vehicle_file is not None else self.model}
+        if self.vehicle_file is not None:
+            vehicle["file"] = self.vehicle_file.to_dict()
+        for key in ("mass_kg", "bounce_frequency_hz", "bounce_damping"):
+            if getattr(self, key) is not None:
+                vehicle[key] = getattr(self, key)
+        return {"vehicle": vehicle, "front_axle_m": self.front_axle_m, "speed_m_per_s": self.speed_m_per_s,
+                "acceleration_m_per_s2": self.acceleration_m_per_s2, "direction": self.direction}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -90,6 +148,22 @@ class Scenario:
     realisations: int = 1
     method: str = "iterative"
     tol: float | None = None
+    traffic: tuple[TrafficEntry, ...] = ()
+    duration_s: float | None = None
+
+    def traffic_crossing(self, case):
+        """The :class:`core.crossing.Crossing` of this scenario's traffic over ``case``'s bridge and road (None
+        without traffic)."""
+        if not self.traffic:
+            return None
+        from .crossing import Crossing
+        from .traffic import Traffic
+
+        single = case.crossing()
+        traffic = Traffic(tuple(entry.vehicle(self.gravity_m_per_s2) for entry in self.traffic),
+                          tuple(entry.mover() for entry in self.traffic), single.bridge.span, self.duration_s)
+        return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
+                        traffic=traffic)  # fmt: skip
 
     def case(self):
         """The non-dimensional :class:`core.case.Case` of this scenario (validated there)."""
@@ -144,6 +218,11 @@ class Scenario:
                                "name": self.measured_profile.name}  # fmt: skip
         data = {"bridge": bridge, "vehicle": vehicle, "road": road, "speed_m_per_s": self.speed_m_per_s,
                 "gravity_m_per_s2": self.gravity_m_per_s2}  # fmt: skip
+        if self.traffic:  # used instead of the single vehicle and its speed
+            del data["vehicle"], data["speed_m_per_s"]
+            data["traffic"] = [entry.to_dict() for entry in self.traffic]
+            if self.duration_s is not None:
+                data["duration_s"] = self.duration_s
         if self.response_point_m is not None:
             data["response_point_m"] = self.response_point_m
         data.update({"effects": list(self.effects), "fatigue": list(self.fatigue), "realisations": self.realisations,
@@ -160,7 +239,9 @@ class Scenario:
 
 
 TOP_KEYS = ("bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m", "effects", "fatigue",
-            "realisations", "method", "tol")  # fmt: skip
+            "realisations", "method", "tol", "traffic", "duration_s")  # fmt: skip
+TRAFFIC_KEYS = ("vehicle", "front_axle_m", "speed_m_per_s", "acceleration_m_per_s2", "direction")
+MAX_TRAFFIC = 20
 METHODS = ("iterative", "monolithic")
 BRIDGE_KEYS = ("span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz", "damping", "modes",
                "modes_file")  # fmt: skip
@@ -179,6 +260,23 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
     if not isinstance(data, dict):
         raise ValueError(f"{label}: expected an object with bridge, vehicle, road and speed_m_per_s")
     known_keys(label, "", data, TOP_KEYS)
+    traffic = _traffic(label, data) if "traffic" in data else ()
+    if traffic:  # the first vehicle stands for the case's vehicle: the bridge, the road and the paper's numbers
+        gravity = _number(label, "", data, "gravity_m_per_s2", 9.81)
+        first = traffic[0]
+        model = first.vehicle(gravity)
+        from .vehicles import bounce_mode, total_mass
+
+        mode = bounce_mode(model) if model.mass.shape[0] > 1 else None
+        data = {**data, "vehicle": {"model": "file" if first.vehicle_file is not None else first.model,
+                                    "mass_kg": total_mass(model),
+                                    "bounce_frequency_hz": (mode.frequency if mode else
+                                                            math.sqrt(model.stiffness[0, 0] / model.mass[0, 0]))
+                                    / (2 * math.pi),
+                                    "bounce_damping": mode.damping_ratio if mode else
+                                    model.damping[0, 0] / (2 * math.sqrt(model.stiffness[0, 0] * model.mass[0, 0])),
+                                    **({"file": first.vehicle_file.to_dict()} if first.vehicle_file else {})},
+                "speed_m_per_s": max(first.speed_m_per_s, 0.01)}  # fmt: skip
     bridge, vehicle, road = (_section(label, data, name) for name in ("bridge", "vehicle", "road"))
     known_keys(label, "bridge.", bridge, BRIDGE_KEYS)
     known_keys(label, "vehicle.", vehicle, VEHICLE_KEYS)
@@ -220,7 +318,48 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         realisations=_integer(label, "", data, "realisations", 1, PARAMETERS["realisations"]),
         method=check_choice(f"{label}: method", _text(label, "method", data, "method", "iterative"), METHODS),
         tol=_number(label, "", data, "tol", None),
+        traffic=traffic,
+        duration_s=_number(label, "", data, "duration_s", None),
     )
+
+
+def _traffic(label: str, data: dict) -> tuple[TrafficEntry, ...]:
+    """A scenario's ``traffic`` list: each entry checked by name; it replaces ``vehicle`` and ``speed_m_per_s``."""
+    for key in ("vehicle", "speed_m_per_s"):
+        if key in data:
+            raise ValueError(f"{label}: traffic is used instead of {key}: give either traffic, or vehicle and "
+                             "speed_m_per_s")  # fmt: skip
+    entries = data["traffic"]
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"{label}: traffic must be a non-empty list of vehicles with their motions")
+    if len(entries) > MAX_TRAFFIC:
+        raise ValueError(f"{label}: traffic lists {len(entries)} vehicles; at most {MAX_TRAFFIC} are accepted")
+    parsed = []
+    for i, entry in enumerate(entries):
+        where = f"traffic[{i}]."
+        if not isinstance(entry, dict):
+            raise ValueError(f"{label}: traffic[{i}] must be an object of keys")
+        known_keys(label, where, entry, TRAFFIC_KEYS)
+        vehicle = _section(label, entry, "vehicle") if "vehicle" in entry else {}
+        known_keys(label, f"{where}vehicle.", vehicle, VEHICLE_KEYS)
+        spec = spec_from_dict(vehicle["file"], f"{label}: {where}vehicle.file") if "file" in vehicle else None
+        try:
+            parsed.append(TrafficEntry(
+                model=_text(label, f"{where}vehicle.model", vehicle, "model", "file" if spec else "five-axle"),
+                vehicle_file=spec,
+                mass_kg=_number(label, f"{where}vehicle.", vehicle, "mass_kg", None),
+                bounce_frequency_hz=_number(label, f"{where}vehicle.", vehicle, "bounce_frequency_hz", None),
+                bounce_damping=_number(label, f"{where}vehicle.", vehicle, "bounce_damping", None),
+                front_axle_m=_number(label, where, entry, "front_axle_m", 0.0),
+                speed_m_per_s=_number(label, where, entry, "speed_m_per_s"),
+                acceleration_m_per_s2=_number(label, where, entry, "acceleration_m_per_s2", 0.0),
+                direction=_text(label, f"{where}direction", entry, "direction", "+x"),
+            ))  # fmt: skip
+            parsed[-1].mover()
+        except ValueError as error:
+            text = str(error)
+            raise ValueError(text if text.startswith(label) else f"{label}: traffic[{i}]: {text}") from None
+    return tuple(parsed)
 
 
 def _labels(label: str, key: str, values) -> tuple[str, ...]:

@@ -323,6 +323,7 @@ def fill_run_options(args, scenario) -> None:
     and its method, tolerance and realisations unless the command line gives them."""
     from core.effects import parse_effects
 
+    args.scenario_traffic = scenario if scenario is not None and scenario.traffic else None
     if scenario is not None:
         args.effect = [*scenario.effects, *(e for e in args.effect if e not in scenario.effects)]
         args.fatigue = [*scenario.fatigue, *(e for e in args.fatigue if e not in scenario.fatigue)]
@@ -338,7 +339,8 @@ def fill_run_options(args, scenario) -> None:
 
 def scenario_of(case: Case, args) -> dict:
     """The scenario that reproduces this run: the case, and its effects, fatigue, realisations and solver."""
-    scenario = case.scenario().replace(effects=tuple(args.effect), fatigue=tuple(getattr(args, "fatigue", ())),
+    base = getattr(args, "scenario_traffic", None) or case.scenario()  # a traffic scenario keeps its traffic
+    scenario = base.replace(effects=tuple(args.effect), fatigue=tuple(getattr(args, "fatigue", ())),
                                        realisations=getattr(args, "realisations", 1) or 1, method=args.method,
                                        tol=args.tol)  # fmt: skip
     return scenario.to_dict()
@@ -631,6 +633,9 @@ def traffic_of(args, case: Case):
     """The crossing of --platoon, --gap-m and --acceleration over the case's bridge and road, or None."""
     from core.traffic import platoon
 
+    scenario = getattr(args, "scenario_traffic", None)
+    if scenario is not None:
+        return scenario.traffic_crossing(case)
     count, gap, acceleration = (getattr(args, name, None) for name in ("platoon", "gap_m", "acceleration"))
     if gap is not None and (count or 1) < 2:
         raise ValueError("--gap-m is the gap between the vehicles of a platoon: give --platoon N (N ≥ 2) too")

@@ -154,3 +154,57 @@ def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path):
                        (["--acceleration", "-12"], "acceleration_m_per_s2 = -12 is out of range")):  # fmt: skip
         refused = vbi(*bad)
         assert refused.returncode == 2 and words in refused.stderr, refused.stderr
+
+
+def _traffic_scenario(entries, **extra):
+    data = Case().scenario().to_dict()
+    del data["vehicle"], data["speed_m_per_s"]
+    return {**data, "traffic": entries, **extra}
+
+
+MEETING = [{"vehicle": {"model": "two-axle"}, "front_axle_m": 0.0, "speed_m_per_s": 25.0},
+           {"vehicle": {"model": "five-axle"}, "front_axle_m": -5.0, "speed_m_per_s": 20.0, "direction": "-x"}]
+
+
+def test_a_scenario_files_traffic_runs_through_the_command_line_and_reproduces_itself(tmp_path):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from core import simulate
+    from core.scenario import scenario_from_dict
+
+    root = Path(__file__).resolve().parents[2]
+    path = tmp_path / "meeting.json"
+    path.write_text(json.dumps(_traffic_scenario(MEETING, effects=["moment@20"])))
+    done = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path), "--effect", "shear@10",
+                           "--json"], capture_output=True, text=True, cwd=root, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert [effect["label"] for effect in out["effects"]] == ["moment@20", "shear@10"]
+    assert [vehicle["direction"] for vehicle in out["traffic"]["vehicles"]] == ["+x", "-x"]
+    scenario = scenario_from_dict(json.loads(path.read_text()))
+    case = scenario.case()
+    expected = simulate(case, traffic=scenario.traffic_crossing(case))
+    assert out["std_error"] == pytest.approx(expected.std_error, rel=1e-12)
+    assert scenario_from_dict(out["scenario"]).traffic == scenario.traffic  # the run file carries the traffic
+
+
+@pytest.mark.parametrize("data, words", [
+    (lambda: {**_traffic_scenario(MEETING), "speed_m_per_s": 25.0}, "traffic is used instead of speed_m_per_s"),
+    (lambda: _traffic_scenario([]), "traffic must be a non-empty list"),
+    (lambda: _traffic_scenario([{**MEETING[0], "direction": "sideways"}]), "direction = 'sideways' is not recognised"),
+    (lambda: _traffic_scenario([MEETING[0]] * 21), "traffic lists 21 vehicles; at most 20"),
+    (lambda: _traffic_scenario([{**MEETING[0], "speed_m_per_sec": 25}]),
+     "unknown key traffic[0].speed_m_per_sec: did you mean speed_m_per_s?"),
+    (lambda: _traffic_scenario([{**MEETING[0], "acceleration_m_per_s2": -11}]), "acceleration_m_per_s2 = -11"),
+    (lambda: _traffic_scenario([{**MEETING[0], "speed_m_per_s": 0}]), "needs a positive acceleration"),
+], ids=["traffic-and-speed", "empty", "direction", "thousands", "typo", "too-hard-braking", "no-speed"])  # fmt: skip
+def test_bad_traffic_in_a_scenario_is_one_error_naming_the_entry(data, words):
+    import re
+
+    from core.scenario import scenario_from_dict
+
+    with pytest.raises(ValueError, match=re.escape(words)):
+        scenario_from_dict(data(), "s.json")
