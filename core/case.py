@@ -36,9 +36,12 @@ Beyond the paper, a case may name
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, fields
 from functools import cached_property, lru_cache
+
+import numpy as np
 
 from .bridge import ModalBridge
 from .crossing import Crossing
@@ -83,6 +86,10 @@ class Case:
         there and arrives already moving. Results still start at the entry.
     exit_step : float, m, −0.2 to 0.2: the rise of the road at the exit joint (x = L; negative, a drop). In
         metres, not in y_st: the joint is the road's, whatever the vehicle.
+    mode_damping : tuple of float or None, the bridge's damping ratio mode by mode (one per mode, each in [0, 1));
+        zeta_b is then mode 1's
+    rayleigh : (a, b) or None, Rayleigh damping as finite-element programs and VBI-2D give it: ζ_n = a/(2ω_n) +
+        b·ω_n/2 (a in 1/s, b in s); zeta_b is then mode 1's
     """
 
     alpha: float = 0.1
@@ -107,6 +114,8 @@ class Case:
     vehicle_file: VehicleSpec | None = None
     response_point: float | None = None
     exit_step: float = 0.0
+    mode_damping: tuple[float, ...] | None = None
+    rayleigh: tuple[float, float] | None = None
 
     def __post_init__(self):
         table = self.modes_table
@@ -121,6 +130,7 @@ class Case:
             object.__setattr__(self, "mass_per_length", 2 * table.unit_first_mass() / table.span)
             if table.damping is not None:
                 object.__setattr__(self, "zeta_b", table.damping[0])
+        self._set_mode_damping()
         for name in (*VALIDATED, "modes", "seed", "tyre_patch", "approach", "exit_step"):
             object.__setattr__(self, name, PARAMETERS[name].check(getattr(self, name)))
         if self.response_point is not None:
@@ -151,6 +161,44 @@ class Case:
                     f"the measured profile ends at x = {road.x[-1]:g} m, before the end of the bridge "
                     f"at {self.span:g} m"
                 )
+
+    def _set_mode_damping(self) -> None:
+        """Check mode_damping or rayleigh, and set zeta_b to mode 1's (before the modes themselves are built)."""
+        given = self.mode_damping is not None, self.rayleigh is not None
+        if not any(given):
+            return
+        if all(given):
+            raise ValueError("give the bridge's damping as mode_damping or as rayleigh, not both")
+        if self.modes_table is not None:
+            raise ValueError("a modes file gives its own damping: drop mode_damping and rayleigh")
+        if self.mode_damping is not None:
+            ratios = tuple(float(check_number(f"mode_damping[{n}]", value, 0, 1, high_open=True))
+                           for n, value in enumerate(self.mode_damping))  # fmt: skip
+            if len(ratios) != self.modes:
+                raise ValueError(f"mode_damping gives {len(ratios)} ratios for {self.modes} modes; give one per mode")
+            object.__setattr__(self, "mode_damping", ratios)
+            object.__setattr__(self, "zeta_b", ratios[0])
+            return
+        if len(self.rayleigh) != 2:
+            raise ValueError(f"rayleigh = {self.rayleigh!r} must be (a in 1/s, b in s)")
+        a, b = (check_number(name, value, 0) for name, value in zip(("rayleigh a", "rayleigh b"), self.rayleigh,
+                                                                    strict=True))  # fmt: skip
+        object.__setattr__(self, "rayleigh", (a, b))
+        object.__setattr__(self, "zeta_b", a / (2 * self.omega_1) + b * self.omega_1 / 2)
+
+    def bridge_damping(self, frequencies) -> tuple[float, ...] | None:
+        """Each mode's damping ratio for modes of ``frequencies`` (rad/s), when not zeta_b for all; checked."""
+        if self.mode_damping is not None:
+            return self.mode_damping
+        if self.rayleigh is None:
+            return None
+        a, b = self.rayleigh
+        ratios = tuple(float(a / (2 * w) + b * w / 2) for w in frequencies)
+        for n, ratio in enumerate(ratios):
+            if not 0 <= ratio < 1:
+                raise ValueError(f"Rayleigh damping a = {a:g}/s, b = {b:g} s gives mode {n + 1} "
+                                 f"(ω = {frequencies[n]:.4g} rad/s) ζ = {ratio:.4g}; expected 0 to 1")  # fmt: skip
+        return ratios
 
     @classmethod
     def from_physical(
@@ -216,7 +264,8 @@ class Case:
 
     def replace(self, **changes) -> Case:
         """A copy with some fields changed (validated again)."""
-        if self.modes_table is None and changes.keys() <= _ALONE:  # a study's step: check only what changed
+        plain = self.modes_table is None and self.mode_damping is None and self.rayleigh is None
+        if plain and changes.keys() <= _ALONE:  # a study's step: check only what changed
             copy = object.__new__(Case)
             own = self.__dict__  # frozen: a copy's fields are written to its __dict__ directly
             copy.__dict__.update({name: own[name] for name in _FIELDS})
@@ -362,7 +411,9 @@ class Case:
     def _bridge(self) -> ModalBridge:
         if self.modes_table is not None:
             return self.modes_table.bridge(self.zeta_b)
-        return _beam(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
+        beam = _beam(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
+        ratios = self.bridge_damping(beam.frequencies)
+        return beam if ratios is None else _damped(beam, ratios)
 
     def scenario(self):
         """This case as a physical :class:`core.scenario.Scenario` (which builds it back exactly)."""
@@ -376,6 +427,7 @@ class Case:
             roughness=self.roughness, seed=self.seed, tyre_patch_m=self.tyre_patch, approach_m=self.approach,
             measured_profile=self.measured_profile, gravity_m_per_s2=self.gravity,
             response_point_m=self.response_point, exit_step_height_m=self.exit_step,
+            mode_damping=self.mode_damping, rayleigh=self.rayleigh,
         )  # fmt: skip
 
     def with_own_vehicle(self) -> Case:
@@ -447,6 +499,12 @@ def _library_vehicle(kind: str, gravity: float, mass: float, omega_v: float, zet
     if kind == "sdof":
         return LumpedVehicle.sdof(mass, omega_v, zeta_v, gravity)
     return scaled(vehicle(kind, gravity), mass, omega_v, zeta_v)
+
+
+@lru_cache(maxsize=64)
+def _damped(beam: ModalBridge, ratios: tuple[float, ...]) -> ModalBridge:
+    """``beam`` with its modes' damping ratios ``ratios``; kept, as the beams are (the shapes are shared)."""
+    return dataclasses.replace(beam, damping=np.array(ratios, dtype=float))
 
 
 @lru_cache(maxsize=256)

@@ -150,6 +150,8 @@ class Scenario:
     tol: float | None = None
     traffic: tuple[TrafficEntry, ...] = ()
     duration_s: float | None = None
+    mode_damping: tuple[float, ...] | None = None
+    rayleigh: tuple[float, float] | None = None
 
     def traffic_crossing(self, case):
         """The :class:`core.crossing.Crossing` of this scenario's traffic over ``case``'s bridge and road (None
@@ -172,7 +174,8 @@ class Scenario:
         beyond = {"vehicle": self.vehicle, "roughness": self.roughness, "seed": self.seed,
                   "tyre_patch": self.tyre_patch_m, "approach": self.approach_m, "modes_table": self.modes_table,
                   "measured_profile": self.measured_profile, "vehicle_file": self.vehicle_file,
-                  "response_point": self.response_point_m, "exit_step": self.exit_step_height_m}  # fmt: skip
+                  "response_point": self.response_point_m, "exit_step": self.exit_step_height_m,
+                  "mode_damping": self.mode_damping, "rayleigh": self.rayleigh}  # fmt: skip
         if len(self.spans_m) > 1:
             beyond["spans"] = tuple(self.spans_m)
         return Case.from_physical(
@@ -197,8 +200,13 @@ class Scenario:
 
     def to_dict(self) -> dict:
         """The scenario's keys (see the module), for JSON or TOML."""
+        damping = self.bridge_damping
+        if self.mode_damping is not None:
+            damping = list(self.mode_damping)
+        elif self.rayleigh is not None:
+            damping = {"rayleigh_alpha_per_s": self.rayleigh[0], "rayleigh_beta_s": self.rayleigh[1]}
         bridge = {"span_m": self.span_m, "mass_per_length_kg_per_m": self.mass_per_length_kg_per_m,
-                  "first_frequency_hz": self.first_frequency_hz, "damping": self.bridge_damping,
+                  "first_frequency_hz": self.first_frequency_hz, "damping": damping,
                   "modes": self.modes}  # fmt: skip
         if len(self.spans_m) > 1:
             bridge["spans_m"] = list(self.spans_m)
@@ -290,12 +298,15 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
     if "file" in vehicle:
         vehicle_file = spec_from_dict(vehicle["file"], f"{label}: vehicle.file")
     model = _text(label, "vehicle.model", vehicle, "model", "file" if vehicle_file else "sdof")
+    damping = _damping(label, bridge)
     return Scenario(
         span_m=_number(label, "bridge.", bridge, "span_m"),
         spans_m=_numbers(label, "bridge.spans_m", bridge.get("spans_m", []), 10),
         mass_per_length_kg_per_m=_number(label, "bridge.", bridge, "mass_per_length_kg_per_m"),
         first_frequency_hz=_number(label, "bridge.", bridge, "first_frequency_hz"),
-        bridge_damping=_number(label, "bridge.", bridge, "damping"),
+        bridge_damping=damping[0],
+        mode_damping=damping[1],
+        rayleigh=damping[2],
         modes=_integer(label, "bridge.", bridge, "modes", 3, PARAMETERS["modes"]),
         modes_table=modes_table,
         vehicle=model,
@@ -321,6 +332,28 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         traffic=traffic,
         duration_s=_number(label, "", data, "duration_s", None),
     )
+
+
+RAYLEIGH_KEYS = ("rayleigh_alpha_per_s", "rayleigh_beta_s")
+
+
+def _damping(label: str, bridge: dict):
+    """bridge.damping as (ζ for every mode or mode 1's, a list mode by mode or None, Rayleigh's (a, b) or None):
+    one ratio, a list, or ``{"rayleigh_alpha_per_s": a, "rayleigh_beta_s": b}`` (ζ_n = a/(2ω_n) + b·ω_n/2)."""
+    if "damping" not in bridge:
+        raise ValueError(f"{label}: bridge.damping is missing")
+    given = bridge["damping"]
+    if isinstance(given, list):
+        ratios = _numbers(label, "bridge.damping", given, 50)
+        if not ratios:
+            raise ValueError(f"{label}: bridge.damping is an empty list; give one ratio per mode")
+        return ratios[0], ratios, None
+    if isinstance(given, dict):
+        known_keys(label, "bridge.damping.", given, RAYLEIGH_KEYS)
+        a, b = (_number(label, "bridge.damping.", given, key) for key in RAYLEIGH_KEYS)
+        omega_1 = 2 * math.pi * _number(label, "bridge.", bridge, "first_frequency_hz")
+        return a / (2 * omega_1) + b * omega_1 / 2, None, (a, b)
+    return _number(label, "bridge.", bridge, "damping"), None, None
 
 
 def _traffic(label: str, data: dict) -> tuple[TrafficEntry, ...]:

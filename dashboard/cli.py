@@ -73,6 +73,20 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
 
 
+def _ratios(text: str) -> float | tuple[float, ...]:
+    """One damping ratio, or a comma list of them, one per mode."""
+    parts = [part.strip() for part in text.split(",")]
+    values = tuple(_number(part) for part in parts)
+    return values[0] if len(values) == 1 else values
+
+
+def _rayleigh(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"{text!r} is not A,B: Rayleigh's two coefficients, e.g. 0.5,0.001")
+    return _number(parts[0]), _number(parts[1])
+
+
 def _realisations(text: str) -> int:
     count = _integer(text)
     if count < 1:
@@ -180,7 +194,14 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
     _add_model_options(parser)
     defaults = Case()
     for option, (field, text) in CASE_OPTIONS.items():  # None when not given, so that a twin can be refused
+        if option == "--zeta-b":
+            parser.add_argument(option, type=_ratios, default=None, help=f"{text}, or a comma list mode by mode "
+                                f"[default: {defaults.zeta_b:g}]")  # fmt: skip
+            continue
         parser.add_argument(option, type=_number, default=None, help=f"{text} [default: {getattr(defaults, field):g}]")
+    parser.add_argument("--rayleigh", type=_rayleigh, default=None, metavar="A,B",
+                        help="the bridge's Rayleigh damping, ζ_n = A/(2ω_n) + B·ω_n/2 (A in 1/s, B in s), as "
+                        "finite-element programs and VBI-2D give it; instead of --zeta-b")  # fmt: skip
     for option, (text, _) in PHYSICAL_OPTIONS.items():
         parser.add_argument(option, type=_number, default=None, help=text)
     for option, (text, default) in BRIDGE_OPTIONS.items():
@@ -271,7 +292,8 @@ MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", 
 # seen as given even when its value equals the default.
 CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
               *(o[2:].replace("-", "_") for o in BRIDGE_OPTIONS), "modes", *MODEL_DEFAULTS, "vehicle_file", "spans",
-              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration")  # fmt: skip
+              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration",
+              "rayleigh")  # fmt: skip
 
 
 def given_case_options(args) -> list[str]:
@@ -348,6 +370,13 @@ def scenario_of(case: Case, args) -> dict:
 
 def _case_from_options(args) -> Case:
     refuse_twins(args)
+    damping = {}
+    if isinstance(args.zeta_b, tuple):  # mode by mode
+        damping["mode_damping"], args.zeta_b = args.zeta_b, args.zeta_b[0]
+    if getattr(args, "rayleigh", None) is not None:
+        if args.zeta_b is not None:
+            raise ValueError("--rayleigh and --zeta-b both set the bridge's damping; give one of them")
+        damping["rayleigh"] = args.rayleigh
     defaults = Case()
     given = {field: getattr(args, field) for field in ("gamma", "kappa", "zeta_v") if getattr(args, field) is not None}
     for _, (field, _) in CASE_OPTIONS.items():
@@ -363,6 +392,7 @@ def _case_from_options(args) -> Case:
         mass_per_length=args.mass_per_length,
         omega_1=2 * math.pi * frequency,
         **model_from_args(args),
+        **damping,
     )
     if runs_as_it_is(args):  # the vehicle's own values, then those the user gave on top
         case = case.with_own_vehicle()
@@ -415,7 +445,12 @@ def case_command(case: Case, args: dict) -> list[str]:
     """Command-line words that reproduce ``case`` and the solver settings in ``args``."""
     words = []
     for option, (field, _) in CASE_OPTIONS.items():
-        words += [option, repr(getattr(case, field))]
+        if field == "zeta_b" and case.rayleigh is not None:
+            words += ["--rayleigh", ",".join(repr(value) for value in case.rayleigh)]
+        elif field == "zeta_b" and case.mode_damping is not None:
+            words += [option, ",".join(repr(value) for value in case.mode_damping)]
+        else:
+            words += [option, repr(getattr(case, field))]
     words += ["--span", repr(case.span), "--mass-per-length", repr(case.mass_per_length)]
     words += ["--bridge-frequency", repr(case.omega_1 / (2 * math.pi)), "--modes", str(case.modes)]
     words += model_command(case)

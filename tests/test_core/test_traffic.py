@@ -208,3 +208,31 @@ def test_bad_traffic_in_a_scenario_is_one_error_naming_the_entry(data, words):
 
     with pytest.raises(ValueError, match=re.escape(words)):
         scenario_from_dict(data(), "s.json")
+
+
+def test_rayleigh_and_mode_by_mode_damping_reach_every_mode_and_round_trip(tmp_path):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from core import simulate
+    from core.scenario import scenario_from_dict
+
+    a, b = 0.5, 0.001
+    case = Case(modes=5, rayleigh=(a, b))
+    omega = case.bridge().frequencies
+    np.testing.assert_allclose(case.bridge().damping, a / (2 * omega) + b * omega / 2, rtol=1e-14)
+    assert case.zeta_b == pytest.approx(a / (2 * 20.0) + b * 20.0 / 2)
+    same = Case(mode_damping=(0.02, 0.02, 0.02))
+    assert simulate(same).std_error == pytest.approx(simulate(Case()).std_error, rel=1e-12)
+    for built in (case, Case(mode_damping=(0.02, 0.03, 0.04))):
+        again = scenario_from_dict(json.loads(json.dumps(built.scenario().to_dict()))).case()
+        np.testing.assert_array_equal(again.bridge().damping, built.bridge().damping)
+    root = Path(__file__).resolve().parents[2]
+    command = [sys.executable, "-m", "dashboard", "run", "--modes", "5", "--rayleigh", f"{a},{b}", "--json"]
+    done = subprocess.run(command, capture_output=True, text=True, cwd=root, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["std_error"] == pytest.approx(simulate(case).std_error, rel=1e-12)
+    with pytest.raises(ValueError, match="gives mode 4"):  # the first mode past ζ = 1: ζ_4 = 0.01 · 320 / 2
+        Case(modes=5, rayleigh=(0.0, 0.01)).bridge()
