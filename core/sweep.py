@@ -117,7 +117,7 @@ def _cell(name: str, value) -> str:
     return f"{value:.10g}"
 
 
-PHYSICAL_COLUMNS = ("speed_kmh", "vehicle_mass_t", "step_mm")  # added by the command line, in these units
+PHYSICAL_COLUMNS = ("speed_kmh", "vehicle_mass_t", "step_mm", "gap_m")  # added by the command line, in these units
 TASK_WORK = 400_000  # samples × (modes + wheels²) per task: about 0.26 s of solving (benchmarks/bench_dask.py)
 
 

@@ -116,7 +116,7 @@ class Traffic:
             spans = sorted((m.front_axle_m - v.wheelbase, m.front_axle_m, i) for i, (v, m) in
                            enumerate(zip(self.vehicles, self.movers, strict=True)) if m.direction == direction)
             for (_, front, i), (next_rear, _, j) in zip(spans, spans[1:]):  # noqa: B905
-                if next_rear <= front:
+                if next_rear < front:
                     raise ValueError(f"traffic: vehicles {i + 1} and {j + 1} overlap at t = 0 (front axle at "
                                      f"{front:g} m, the next one's rear axle at {next_rear:g} m)")  # fmt: skip
 
@@ -209,3 +209,44 @@ def platoon(case, count: int, gap_m: float = 0.0, acceleration: float = 0.0, dur
     traffic = Traffic((vehicle,) * count, movers, single.bridge.span, duration_s)
     return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
                     traffic=traffic)  # fmt: skip
+
+
+MAX_GAPS = 1000
+
+
+def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(), progress=None):
+    """The platoon study: ``count`` copies of ``case``'s vehicle at each gap of ``gaps`` (m), one run each, as a
+    :class:`core.sweep.SweepTable` with a ``gap_m`` column beside the case's (each gap's crossing lasts its own
+    time, so the runs are not batched). Effects add their DAF columns as in :func:`core.sweep.sweep`."""
+    from .effects import parse_effects
+    from .simulate import DEFAULT_TOL, simulate
+    from .sweep import NONDIMENSIONAL, SweepTable, effect_columns
+
+    gaps = np.atleast_1d(np.asarray(gaps, dtype=float))
+    if not 1 <= len(gaps) <= MAX_GAPS:
+        raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
+    for gap in (gaps.min(), gaps.max()):
+        check_number("gap_m", float(gap), 0, MAX_GAP)
+    effects = parse_effects(effects)
+    crossings = [platoon(case, count, float(gap)) for gap in gaps]  # every one checked before any is solved
+    columns = {name: np.full(len(gaps), float(getattr(case, name))) for name in NONDIMENSIONAL}
+    columns["gap_m"] = gaps
+    rows = {name: [] for name in ("std_error", "max_error", "converged", "iterations", "window_passes")}
+    dafs = {name: [] for effect in effects for name in effect_columns(effect)}
+    for done, crossing in enumerate(crossings, start=1):
+        result = simulate(case, tol=DEFAULT_TOL if tol is None else tol, effects=effects, traffic=crossing)
+        for name in rows:
+            rows[name].append(getattr(result, name))
+        for k, effect in enumerate(effects):
+            daf, peak, daf_max, daf_min = effect_columns(effect)
+            history = result.effects[k]
+            for column, which in ((daf, "peak"), (daf_max, "max"), (daf_min, "min")):
+                value = history.daf("coupled", which)
+                dafs[column].append(np.nan if value is None else value)
+            dafs[peak].append(history.peak("coupled"))
+        if progress is not None:
+            progress(done, len(crossings))
+    columns.update({name: np.array(values) for name, values in rows.items()})
+    columns["converged"] = columns["converged"].astype(bool)
+    columns.update({name: np.array(values, dtype=float) for name, values in dafs.items()})
+    return SweepTable(columns, True, len(gaps))

@@ -547,6 +547,11 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--csv", type=Path, metavar="PATH", help="write the table (one row per case)")
     _add_effect_option(study, "the table gains KIND@X_daf (the coupled DAF), KIND@X_peak (SI units), and the signed "
                        "extremes' DAFs KIND@X_daf_max and KIND@X_daf_min")  # fmt: skip
+    study.add_argument("--platoon", type=_integer, default=None, metavar="N",
+                       help="the platoon study: N copies of the vehicle at each gap of --gap-m VALUES (m from one "
+                       "vehicle's rear axle to the next one's front axle); the table gains gap_m")  # fmt: skip
+    study.add_argument("--gap-m", default=None, metavar="VALUES",
+                       help="with --platoon: the gaps, values as for --alpha")  # fmt: skip
     study.add_argument("--fatigue", type=_effect, action="append", default=[], metavar="KIND@X",
                        help="fatigue at a section, repeatable: the table gains KIND@X_fatigue_m3 and _m5, the "
                        "fatigue amplification for S–N slopes 3 and 5")  # fmt: skip
@@ -766,6 +771,8 @@ def _sweep(args) -> int:
     physical = _physical_axes(args, base, values)
     values.update(physical)
     base = base.replace(**{name: float(column[0]) for name, column in physical.items()})
+    if args.platoon is not None or args.gap_m is not None:
+        return _platoon_study(args, base, values)
     started = time.perf_counter()
     # sweep() checks every value of every axis before it solves any case
     with study_client(args.workers, args.scheduler) as client:
@@ -774,6 +781,29 @@ def _sweep(args) -> int:
     seconds = time.perf_counter() - started
     if physical:  # a study in physical units tabulates them too; otherwise the contract's columns alone
         add_physical_columns(table, base)
+    if args.csv is not None:
+        write_atomically(args.csv, table.to_csv)
+    emit(format_sweep(table, seconds, args.csv))
+    return 0 if table["converged"].all() else EXIT_NOT_CONVERGED
+
+
+def _platoon_study(args, base: Case, values: dict) -> int:
+    """σ_ε and the effects' DAFs against the gap of a platoon (each other parameter at one value)."""
+    from core.sweep import parse_values
+    from core.traffic import platoon_study
+
+    if args.platoon is None or args.gap_m is None:
+        raise ValueError("the platoon study needs both --platoon N and --gap-m VALUES")
+    stepped = [name for name, column in values.items() if len(column) > 1]
+    if stepped:
+        raise ValueError(f"the platoon study steps the gap alone; give {stepped[0]} one value")
+    if args.workers is not None or args.scheduler is not None:
+        raise ValueError("the platoon study runs in this process: drop --workers and --scheduler")
+    gaps = parse_values("--gap-m", args.gap_m)
+    started = time.perf_counter()
+    table = platoon_study(base, args.platoon, gaps, tol=args.tol, effects=args.effect,
+                          progress=_progress_bar(sys.stderr))  # fmt: skip
+    seconds = time.perf_counter() - started
     if args.csv is not None:
         write_atomically(args.csv, table.to_csv)
     emit(format_sweep(table, seconds, args.csv))

@@ -190,7 +190,7 @@ def format_sweep(table, seconds: float, csv_path=None) -> str:
         f"σ_ε above {100 * THRESHOLD:g} % in {above}",
         f"σ_ε from {100 * sigma.min():.2f} % to {100 * sigma.max():.2f} %",
     ]
-    varied = [name for name in CASE_FIELDS if len(np.unique(table[name])) > 1]
+    varied = [name for name in (*CASE_FIELDS, "gap_m") if name in table.columns and len(np.unique(table[name])) > 1]
     shown = range(len(table)) if len(table) <= 20 else np.argsort(sigma)[::-1][:10]
     lines.append("every case:" if len(table) <= 20 else "the 10 largest σ_ε:")
     header = "  ".join(f"{name:>8s}" for name in varied) + "   σ_ε (%)  max|ε| (%)  iterations  window passes"

@@ -236,3 +236,33 @@ def test_rayleigh_and_mode_by_mode_damping_reach_every_mode_and_round_trip(tmp_p
     assert json.loads(done.stdout)["std_error"] == pytest.approx(simulate(case).std_error, rel=1e-12)
     with pytest.raises(ValueError, match="gives mode 4"):  # the first mode past ζ = 1: ζ_4 = 0.01 · 320 / 2
         Case(modes=5, rayleigh=(0.0, 0.01)).bridge()
+
+
+def test_the_platoon_study_gives_each_gap_the_platoons_own_run(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from core import simulate
+    from core.traffic import platoon, platoon_study
+
+    case = Case(vehicle="two-axle").with_own_vehicle()
+    gaps = [0.0, 8.0, 500.0]
+    table = platoon_study(case, 2, gaps, effects=["moment@20"])
+    for row, gap in enumerate(gaps):
+        alone = simulate(case, traffic=platoon(case, 2, gap), effects=["moment@20"])
+        assert table["gap_m"][row] == gap and table["std_error"][row] == pytest.approx(alone.std_error, rel=1e-12)
+        assert table["moment@20_daf"][row] == pytest.approx(alone.effects[0].daf(), rel=1e-12)
+    # trucks far apart: each crosses alone, so the DAF is the single truck's
+    single = simulate(case, effects=["moment@20"]).effects[0].daf()
+    assert table["moment@20_daf"][2] == pytest.approx(single, rel=2e-3)
+    root = Path(__file__).resolve().parents[2]
+    csv = tmp_path / "gaps.csv"
+    done = subprocess.run([sys.executable, "-m", "dashboard", "sweep", "--vehicle", "two-axle", "--platoon", "2",
+                           "--gap-m", "0:20:3", "--csv", str(csv)], capture_output=True, text=True, cwd=root,
+                          timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "gap_m" in csv.read_text().splitlines()[0] and len(csv.read_text().splitlines()) == 4
+    refused = subprocess.run([sys.executable, "-m", "dashboard", "sweep", "--platoon", "2", "--gap-m", "0,5",
+                              "--alpha", "0.1,0.2"], capture_output=True, text=True, cwd=root, timeout=120)  # fmt: skip
+    assert refused.returncode == 2 and "steps the gap alone" in refused.stderr
