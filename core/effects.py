@@ -460,10 +460,11 @@ def _fatigue_along(histories: dict) -> dict:
     from .fatigue import SLOPES, cycles, equivalent_range
 
     amplification = {slope: np.full(len(histories["coupled"]), np.nan) for slope in SLOPES}
+    insignificant = SIGNIFICANT * float(np.max(np.abs(histories["quasi_static"])))
     for index, (coupled, static) in enumerate(zip(histories["coupled"], histories["quasi_static"], strict=True)):
         tables = cycles(coupled), cycles(static)
         for slope in SLOPES:
             below = equivalent_range(tables[1], slope)
-            if below > SIGNIFICANT * np.max(np.abs(histories["quasi_static"])):
+            if below > insignificant:
                 amplification[slope][index] = equivalent_range(tables[0], slope) / below
     return amplification

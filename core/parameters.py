@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .validation import check_integer, check_number
+from .validation import check_integer, check_number, unit_slip
 
 
 @dataclass(frozen=True)
@@ -64,19 +64,7 @@ class Parameter:
         try:
             return check_number(name, value, self.low, self.high, low_open=self.low_open, high_open=self.high_open)
         except ValueError as error:
-            raise ValueError(f"{error}{self.slip_hint(value)}") from None
-
-    def slip_hint(self, value) -> str:
-        """`` (did you mean 14 t/m = 14000 kg/m?)`` when a unit slip brings ``value`` into range, else ''."""
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or abs(value) > 1e300:
-            return ""
-        if not math.isfinite(value):
-            return ""
-        for unit, factor in self.slips:
-            converted = value * factor
-            if (self.low is None or converted > self.low) and (self.high is None or converted < self.high):
-                return f" (did you mean {value:g} {unit} = {converted:g} {self.unit}?)"
-        return ""
+            raise ValueError(f"{error}{unit_slip(value, self.low, self.high, self.unit, self.slips)}") from None
 
     @property
     def accepted(self) -> str:

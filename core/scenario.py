@@ -275,14 +275,10 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         model = first.vehicle(gravity)
         from .vehicles import bounce_mode, total_mass
 
-        mode = bounce_mode(model) if model.mass.shape[0] > 1 else None
+        mode = bounce_mode(model)  # the sprung mass's one mode too
         data = {**data, "vehicle": {"model": "file" if first.vehicle_file is not None else first.model,
-                                    "mass_kg": total_mass(model),
-                                    "bounce_frequency_hz": (mode.frequency if mode else
-                                                            math.sqrt(model.stiffness[0, 0] / model.mass[0, 0]))
-                                    / (2 * math.pi),
-                                    "bounce_damping": mode.damping_ratio if mode else
-                                    model.damping[0, 0] / (2 * math.sqrt(model.stiffness[0, 0] * model.mass[0, 0])),
+                                    "mass_kg": total_mass(model), "bounce_frequency_hz": mode.frequency / (2 * math.pi),
+                                    "bounce_damping": mode.damping_ratio,
                                     **({"file": first.vehicle_file.to_dict()} if first.vehicle_file else {})},
                 "speed_m_per_s": max(first.speed_m_per_s, 0.01)}  # fmt: skip
     bridge, vehicle, road = (_section(label, data, name) for name in ("bridge", "vehicle", "road"))

@@ -74,6 +74,20 @@ def check_choice(name: str, value, choices: tuple[str, ...]) -> str:
     return value
 
 
+def unit_slip(value, low: float | None, high: float | None, unit: str, slips) -> str:
+    """`` (did you mean 14 t/m = 14000 kg/m?)`` when one of ``slips`` ((unit, factor to SI), …) brings an
+    out-of-range ``value`` into [low, high], else ''."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or abs(value) > 1e300:
+        return ""
+    if not math.isfinite(value):
+        return ""
+    for slip, factor in slips:
+        converted = value * factor
+        if (low is None or converted >= low) and (high is None or converted <= high):
+            return f" (did you mean {value:g} {slip} = {converted:g} {unit}?)"
+    return ""
+
+
 def suggestion(key: str, known) -> str:
     """``: did you mean NAME?`` for the known name nearest to a misspelt ``key``, or ''."""
     close = difflib.get_close_matches(str(key), [str(name) for name in known], n=1, cutoff=0.6)

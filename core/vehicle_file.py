@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .files import read_keyed
-from .validation import known_keys
+from .validation import known_keys, unit_slip
 from .vehicle import LumpedVehicle
 from .vehicles import GRAVITY, SPECS, Articulation, Axle, Body, assemble
 
@@ -195,14 +195,6 @@ def _number(label, where, mapping, key, optional=False):
     else:
         low, high, unit, slips = RANGES[key if key in RANGES else "position"]
     if not low <= value <= high:
-        hint = unit_hint(value, low, high, unit, slips)
+        hint = unit_slip(value, low, high, unit, slips)
         raise ValueError(f"{label}: {where} = {value:g} is out of range; expected {low:g} to {high:g} {unit}{hint}")
     return float(value)
-
-
-def unit_hint(value: float, low: float, high: float, unit: str, slips) -> str:
-    """`` (did you mean 14 t = 14000 kg?)`` when a common unit slip brings ``value`` into [low, high]."""
-    for slip, factor in slips:
-        if low <= value * factor <= high:
-            return f" (did you mean {value:g} {slip} = {value * factor:g} {unit}?)"
-    return ""

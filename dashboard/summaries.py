@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from core import __version__
-from core.effects import EXTREMES, SIGNS
+from core.effects import EXTREMES, SIGNS, Effect
 from core.guideline import THRESHOLD
 from core.parameters import NONDIMENSIONAL
 from core.results import Result
@@ -33,7 +33,7 @@ def format_fatigue(result: Result, fatigue: list) -> list[str]:
     lines = []
     span = result.crossing.bridge.span
     for ranges in fatigue:
-        x = float(ranges.label.split("@")[1])
+        x = Effect.parse(ranges.label).x
         parts = [f"m = {m}: Δ_eq coupled {ranges.equivalent['coupled'][m]:.4g}, quasi-static "
                  f"{ranges.equivalent['quasi_static'][m]:.4g}, amplification {daf_text(ranges.amplification(m))}"
                  for m in (3, 5)]  # fmt: skip
