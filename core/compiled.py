@@ -511,7 +511,7 @@ def _solve_small(matrix, rhs, out):
 @_interruptible
 @njit(cache=True)
 def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, offsets, tyre_stiffness, tyre_damping,
-                         contact, vehicle_gain, inverse_masses, static_loads, jumps):  # fmt: skip
+                         contact, vehicle_gain, inverse_masses, static_loads, inertia, jumps):  # fmt: skip
     """Advance the coupled state ``state`` (s,) over len(shapes) steps of width ``h`` with the two-stage
     Gauss–Legendre method (see :func:`core.coupling.solve_monolithic`); returns the states after each
     step (k, s), each with its ``jumps`` row (k, s) added.
@@ -522,7 +522,8 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
     constant (``a`` the method's matrix), and each step solves it by the Woodbury identity with
     ``inverse`` = L₀⁻¹: O(s²) work per step, not O(s³). ``shapes`` and ``shape_rates`` (k, 2, W, M)
     hold φ_n and dφ_n/dt under each wheel at the two stage times, ``offsets`` (k, 2, W) the tyres'
-    forces from the road there (N); ``vehicle_gain`` (D, W) is M_v⁻¹ Aᵀ.
+    forces from the road there (N); ``vehicle_gain`` (D, W) is M_v⁻¹ Aᵀ; ``inertia`` (k, 2, D) the vehicle's
+    accelerations there from forces of its own (the bodies' longitudinal inertia, M_v⁻¹ Q).
     """
     steps, _, wheels, modes = shapes.shape
     size = state.shape[0]
@@ -567,7 +568,7 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
                 total = 0.0
                 for w in range(wheels):
                     total += vehicle_gain[d, w] * offsets[k, i, w]
-                forcing[i, 2 * modes + dofs + d] = total
+                forcing[i, 2 * modes + dofs + d] = total + inertia[k, i, d]
         # R = [x + h Σ_j a_0j b_j; x + h Σ_j a_1j b_j], and w = L₀⁻¹ R
         for i in range(2):
             for r in range(size):

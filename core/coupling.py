@@ -290,6 +290,10 @@ class _Stepper:
         constant[2 * modes + dofs :, 2 * modes + dofs :] = -m_vehicle @ vehicle.damping
         self.constant = constant
         self.vehicle_gain = np.ascontiguousarray(m_vehicle @ vehicle.contact.T)
+        traffic = crossing.traffic
+        self.inertia = None  # the bodies' longitudinal inertia, M_v⁻¹ Q(t) (core.traffic), when it transfers load
+        if traffic is not None and traffic.transfers_load:
+            self.inertia = lambda t: (m_vehicle @ traffic.inertia_forces(t)).T
         self._inverses: dict[float, np.ndarray] = {}
 
     def inverse(self, h: float) -> np.ndarray:
@@ -311,12 +315,14 @@ class _Stepper:
         rates = (speed * bridge.slope(positions)).transpose(2, 1, 0).reshape(count, 2, vehicle.wheels, bridge.modes)
         kt, ct = vehicle.tyre_stiffness[:, None], vehicle.tyre_damping[:, None]
         offsets = (kt * profile.height(positions) + ct * speed * profile.slope(positions)).T.reshape(count, 2, -1)
+        inertia = (np.zeros((count, 2, vehicle.mass.shape[0])) if self.inertia is None
+                   else self.inertia(stage_times).reshape(count, 2, -1))  # fmt: skip
         return compiled.gauss_legendre_steps(
             np.ascontiguousarray(state, dtype=float), float(h), _GAUSS_MATRIX, self.inverse(float(h)), self.constant,
             np.ascontiguousarray(shapes), np.ascontiguousarray(rates), np.ascontiguousarray(offsets),
             vehicle.tyre_stiffness.astype(float), vehicle.tyre_damping.astype(float),
             np.ascontiguousarray(vehicle.contact, dtype=float), self.vehicle_gain, 1 / bridge.modal_masses,
-            vehicle.static_loads.astype(float), np.ascontiguousarray(jumps, dtype=float),
+            vehicle.static_loads.astype(float), np.ascontiguousarray(inertia), np.ascontiguousarray(jumps, dtype=float),
         )  # fmt: skip
 
 
@@ -331,6 +337,16 @@ def solve_monolithic(grid: Grid) -> list[CoupledSolution]:
     ones too: the method is A-stable, and with the forcing resolved they follow it.
     """
     return [_solve_monolithic(grid.take(np.array([i]))) for i in range(len(grid))]
+
+
+def _event(t: np.ndarray, time: float, jump: np.ndarray, jumps: np.ndarray, inside: dict) -> None:
+    """Record an event at ``time`` with the state's ``jump``: at a sample, or inside the interval it splits."""
+    steps, dt = len(t) - 1, t[1] - t[0]
+    index = int(np.floor((time - t[0]) / dt + 1e-9))
+    if abs(time - t[min(index, steps)]) <= 1e-9 * dt:
+        jumps[min(index, steps)] += jump
+    else:
+        inside.setdefault(index, []).append((float(time), jump))
 
 
 def _solve_monolithic(grid: Grid) -> CoupledSolution:
@@ -353,11 +369,10 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
             continue
         jump = np.zeros(size)
         jump[2 * modes + dofs :] = vehicle.entry_velocity(rise)
-        index = int(np.floor((time - t[0]) / dt + 1e-9))
-        if abs(time - t[min(index, steps)]) <= 1e-9 * dt:
-            jumps[min(index, steps)] += jump
-        else:
-            inside.setdefault(index, []).append((float(time), jump))
+        _event(t, time, jump, jumps, inside)
+    if crossing.traffic is not None and crossing.traffic.transfers_load:  # the braking switches off: no jump
+        for time in crossing.traffic.stop_times():
+            _event(t, time, np.zeros(size), jumps, inside)
 
     stepper = _Stepper(grid)
     states = np.empty((steps + 1, size))

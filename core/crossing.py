@@ -443,11 +443,18 @@ class Grid:
         return taken
 
     def _initial_loads(self) -> np.ndarray:
-        """P⁽⁰⁾: the loads on the undeflected road.
+        """P⁽⁰⁾: the loads on the undeflected road, with any braking's load transfer (core.traffic).
 
         A step at entry reaches each wheel at its own time, generally between samples;
         it is taken out of the sampled elevation and its response added exactly.
         """
+        loads = self._road_initial_loads()
+        for b, crossing in enumerate(self.crossings):
+            if crossing.traffic is not None and crossing.traffic.transfers_load:
+                loads[b] += crossing.traffic.transfer_loads(self.t[b])
+        return loads
+
+    def _road_initial_loads(self) -> np.ndarray:
         rise = np.array([c.profile.entry_step for c in self.crossings], dtype=float)
         joints = np.array([exit_step(c.profile) for c in self.crossings], dtype=float)  # (B, 2): height, where
         if not rise.any() and not joints[:, 0].any():

@@ -154,6 +154,13 @@ class Result:
                 "A wheel load goes negative: a real tyre would lift off the road. The model keeps "
                 "two-way contact, so these results are only indicative."
             )
+        traffic = self.crossing.traffic if self.crossing is not None else None
+        if traffic is not None and any(m.acceleration_m_per_s2 for m in traffic.movers):
+            unmodelled = traffic.braking_unmodelled
+            if unmodelled:
+                notes.append(f"Vehicle(s) {', '.join(map(str, unmodelled))} brake or accelerate without their bodies' "
+                             "heights (cg_height_m): kinematics only, no load transfer between axles.")  # fmt: skip
+            notes.append("The braking forces on the deck itself (longitudinal) are not modelled.")
         if self.case is not None:
             notes.extend(case_warnings(self.case))
         if self.guideline is not None and not self.guideline.in_studied_range:

@@ -9,8 +9,15 @@ where it stopped. Each wheel follows its front axle at its axle offset, so wheel
 
 :class:`Traffic` stacks the vehicles into one lumped model (block-diagonal: they interact only through the
 bridge) and gives every wheel's x(t) and ẋ(t), which :class:`core.crossing.Crossing` takes in place of one
-speed and the axle offsets. The braking here is kinematics only (no load transfer between axles) and the
-braking forces on the deck itself are not modelled.
+speed and the axle offsets.
+
+Braking (or accelerating) transfers load between a vehicle's axles when its bodies' heights are known
+(:attr:`core.vehicle.LumpedVehicle.braking`): the acceleration steps to its value at t = 0 and back to 0
+when the vehicle stops, and each step sets off the vehicle's own pitch dynamics, which ring and settle to
+the statics (a two-axle truck's front axle gains a·m·h/wheelbase). That transfer on a rigid road is part
+of the initial loads, as the road's own unevenness is: ε measures the interaction alone. Without heights
+the braking is kinematics only, as in VBI-2D. The braking forces on the deck itself (longitudinal) are
+not modelled.
 
 The run starts at t = 0 and ends when the last axle of the last vehicle has left the bridge, or at
 ``duration``. y_st is then the largest static deflection at the response point under every vehicle's static
@@ -73,6 +80,18 @@ class Mover:
         """Speed along its travel (m/s), 0 once stopped."""
         t = np.asarray(t, dtype=float)
         return np.where(t < self.stops_at, self.speed_m_per_s + self.acceleration_m_per_s2 * t, 0.0)
+
+    def acceleration_changes(self) -> list[tuple[float, float]]:
+        """The steps (time, Δa) of its acceleration: on at t = 0, off when it stops."""
+        a = self.acceleration_m_per_s2
+        if not a:
+            return []
+        return [(0.0, a)] + ([(self.stops_at, -a)] if math.isfinite(self.stops_at) else [])
+
+    def acceleration(self, t: np.ndarray) -> np.ndarray:
+        """Its acceleration along its travel (m/s²) at ``t`` ≥ 0."""
+        t = np.asarray(t, dtype=float)
+        return np.where(t < self.stops_at, self.acceleration_m_per_s2, 0.0)
 
     def time_to_travel(self, distance: float) -> float:
         """When it has travelled ``distance`` (m) since t = 0; inf if it stops first."""
@@ -184,6 +203,37 @@ class Traffic:
         """When each wheel leaves the bridge (s), inf if never."""
         return np.concatenate([[m.time_to_travel(self.span + offset - m.front_axle_m) for offset in v.axle_offsets]
                                for v, m in zip(self.vehicles, self.movers, strict=True)])  # fmt: skip
+
+    @property
+    def braking_unmodelled(self) -> tuple[int, ...]:
+        """The vehicles (1-based) that accelerate or brake without the heights a load transfer needs."""
+        return tuple(number for number, (v, m) in enumerate(zip(self.vehicles, self.movers, strict=True), start=1)
+                     if m.acceleration_m_per_s2 and v.braking is None)  # fmt: skip
+
+    @property
+    def transfers_load(self) -> bool:
+        """Whether any vehicle's axle loads transfer as it accelerates or brakes."""
+        return any(m.acceleration_m_per_s2 and v.braking is not None and v.braking.any()
+                   for v, m in zip(self.vehicles, self.movers, strict=True))  # fmt: skip
+
+    def stop_times(self) -> list[float]:
+        """When a vehicle's acceleration switches off (it stops), within the run (s)."""
+        return sorted(time for m in self.movers for time, _ in m.acceleration_changes()[1:] if time <= self.duration)
+
+    def transfer_loads(self, t: np.ndarray) -> np.ndarray:
+        """Every wheel's load transfer on a rigid road (wheels, len(t)), N (see the module)."""
+        return np.concatenate([v.braking_loads(t, m.acceleration_changes())
+                               for v, m in zip(self.vehicles, self.movers, strict=True)])  # fmt: skip
+
+    def inertia_forces(self, t: np.ndarray) -> np.ndarray:
+        """The generalized forces of the bodies' longitudinal inertia on the stacked model's coordinates
+        (dofs, len(t))."""
+        t = np.asarray(t, dtype=float)
+        rows = []
+        for v, m in zip(self.vehicles, self.movers, strict=True):
+            braking = np.zeros(v.mass.shape[0]) if v.braking is None else v.braking
+            rows.append(braking[:, None] * m.acceleration(t)[None, :])
+        return np.concatenate(rows)
 
     @property
     def one_way(self) -> bool:

@@ -44,6 +44,10 @@ class LumpedVehicle:
     static_loads : ndarray, shape (wheels,)
         Static wheel loads (N), which sum to the weight.
     name : str
+    braking : ndarray, shape (dofs,), or None
+        The generalized forces on ``q`` per m/s² of forward acceleration (N·s², N·m·s² per m): the pitch
+        moments of the bodies' longitudinal inertia about the road (:func:`core.vehicles.assemble`). None when
+        the bodies' heights are not known: braking is then kinematics only.
     """
 
     mass: np.ndarray
@@ -55,6 +59,7 @@ class LumpedVehicle:
     axle_offsets: np.ndarray
     static_loads: np.ndarray
     name: str = "lumped vehicle"
+    braking: np.ndarray | None = None
 
     def __post_init__(self):
         for field in ("mass", "damping", "stiffness", "contact"):
@@ -62,6 +67,10 @@ class LumpedVehicle:
         for field in ("tyre_stiffness", "tyre_damping", "axle_offsets", "static_loads"):
             object.__setattr__(self, field, np.atleast_1d(np.asarray(getattr(self, field), dtype=float)))
         dofs, wheels = self.mass.shape[0], self.contact.shape[0]
+        if self.braking is not None:
+            object.__setattr__(self, "braking", np.asarray(self.braking, dtype=float).reshape(-1))
+            if self.braking.shape != (dofs,):
+                raise ValueError(f"braking must have one value per degree of freedom ({dofs})")
         for field in ("mass", "damping", "stiffness"):
             if getattr(self, field).shape != (dofs, dofs):
                 raise ValueError(f"{field} must be {dofs}×{dofs}; got {getattr(self, field).shape}")
@@ -145,6 +154,40 @@ class LumpedVehicle:
         A step Δu under a tyre damper delivers the impulse C_t Δu.
         """
         return np.linalg.solve(self.mass, self.contact.T @ (self.tyre_damping * jumps))
+
+    def braking_loads(self, t: np.ndarray, changes) -> np.ndarray:
+        """The wheel loads' departure (wheels, len(t)) in N on rigid level ground from the bodies' longitudinal
+        inertia, when the forward acceleration steps by Δa (m/s²) at each (time, Δa) of ``changes``; exactly,
+        by the vehicle's modes (the response of e^{λs} to a step is (e^{λs} − 1)/λ). Zero without
+        :attr:`braking`. The axle loads transfer through the suspension, so the transfer rings and settles."""
+        t = np.asarray(t, dtype=float)
+        loads = np.zeros((self.wheels, len(t)))
+        if self.braking is None or not self.braking.any():
+            return loads
+        poles, left, right = self._braking_model
+        for time, change in changes:
+            since = t - time
+            after = since >= 0
+            growth = np.where(after[None, :], np.expm1(poles[:, None] * np.where(after, since, 0.0)[None, :])
+                              / poles[:, None], 0.0)  # fmt: skip
+            loads += change * np.real(left @ (right[:, None] * growth))
+        return loads
+
+    @cached_property
+    def _braking_model(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Poles, output and input of x = [q, q̇] on rigid ground driven by :attr:`braking` · a(t), modally."""
+        dofs = self.mass.shape[0]
+        m_inv = np.linalg.inv(self.mass)
+        state_matrix = np.zeros((2 * dofs, 2 * dofs))
+        state_matrix[:dofs, dofs:] = np.eye(dofs)
+        state_matrix[dofs:, :dofs] = -m_inv @ self.total_stiffness()
+        state_matrix[dofs:, dofs:] = -m_inv @ self.total_damping()
+        input_vector = np.concatenate([np.zeros(dofs), m_inv @ self.braking])
+        kt, ct, a = np.diag(self.tyre_stiffness), np.diag(self.tyre_damping), self.contact
+        output_matrix = np.concatenate([-kt @ a, -ct @ a], axis=1)
+        poles, modes = np.linalg.eig(state_matrix)
+        poles = poles.astype(complex)
+        return poles, (output_matrix @ modes).astype(complex), np.linalg.solve(modes, input_vector).astype(complex)
 
     @cached_property
     def road_model(self) -> dict[str, np.ndarray]:

@@ -11,6 +11,10 @@ JSON (TOML takes the same keys)::
 
 Positions ξ are measured backwards from the leading axle; ``articulation`` is null or
 ``{"tractor": 0, "trailer": 1, "position_m": 3.5}``; a body with pitch inertia 0 has bounce only.
+
+For braking, each body may give ``cg_height_m``, its centre of mass above the road, and the articulation
+``height_m``, the fifth wheel's: every body's or none, and the articulation's with them. With them a
+braking vehicle's axle loads transfer (:mod:`core.traffic`); without, its braking is kinematics only.
 """
 
 from __future__ import annotations
@@ -41,9 +45,13 @@ RANGES = {  # key: (low, high, unit, unit slips that would explain a value out o
     "suspension_damping_N_s_per_m": (0.0, 1.0e7, "N·s/m", (("kN·s/m", 1e3),)),
     "tyre_stiffness_N_per_m": (1.0e4, 1.0e9, "N/m", (("kN/m", 1e3), ("MN/m", 1e6))),
     "tyre_damping_N_s_per_m": (0.0, 1.0e7, "N·s/m", (("kN·s/m", 1e3),)),
+    "cg_height_m": (0.0, 5.0, "m", (("mm", 1e-3), ("cm", 1e-2))),  # 5 m: above the tallest legal loads
+    "height_m": (0.0, 3.0, "m", (("mm", 1e-3), ("cm", 1e-2))),
 }
 TOP_KEYS = ("name", "source", "bodies", "axles", "articulation")
-BODY_KEYS = {"mass_kg": "mass", "pitch_inertia_kg_m2": "pitch_inertia", "centre_m": "centre"}
+BODY_KEYS = {"mass_kg": "mass", "pitch_inertia_kg_m2": "pitch_inertia", "centre_m": "centre",
+             "cg_height_m": "cg_height"}  # fmt: skip
+OPTIONAL = ("tyre_damping_N_s_per_m", "cg_height_m", "height_m")  # missing: 0 for the damper, unknown for heights
 AXLE_KEYS = {"position_m": "position", "mass_kg": "mass", "suspension_stiffness_N_per_m": "suspension_stiffness",
              "suspension_damping_N_s_per_m": "suspension_damping", "tyre_stiffness_N_per_m": "tyre_stiffness",
              "tyre_damping_N_s_per_m": "tyre_damping"}  # fmt: skip
@@ -77,12 +85,14 @@ class VehicleSpec:
         return {
             "name": self.name,
             "source": self.source,
-            "bodies": [{key: getattr(body, field) for key, field in BODY_KEYS.items()} for body in self.bodies],
+            "bodies": [{key: getattr(body, field) for key, field in BODY_KEYS.items()
+                        if getattr(body, field) is not None} for body in self.bodies],  # fmt: skip
             "axles": [{"body": axle.body, **{key: getattr(axle, field) for key, field in AXLE_KEYS.items()}}
                       for axle in self.axles],  # fmt: skip
             "articulation": None if self.articulation is None else {
                 "tractor": self.articulation.tractor, "trailer": self.articulation.trailer,
-                "position_m": self.articulation.position},  # fmt: skip
+                "position_m": self.articulation.position,
+                **({} if self.articulation.height is None else {"height_m": self.articulation.height})},  # fmt: skip
         }
 
     def to_json(self) -> str:
@@ -111,6 +121,7 @@ def spec_from_dict(data, label: str = "vehicle file") -> VehicleSpec:
         known_keys(label, f"bodies[{i}].", body, BODY_KEYS)
         bodies.append(Body(**{field: _number(label, f"bodies[{i}].{key}", body, key)
                               for key, field in BODY_KEYS.items()}))  # fmt: skip
+    _check_heights(label, data["bodies"])
     axles = []
     for i, axle in enumerate(_objects(label, "axles", data["axles"])):
         known_keys(label, f"axles[{i}].", axle, {"body", *AXLE_KEYS})
@@ -118,10 +129,15 @@ def spec_from_dict(data, label: str = "vehicle file") -> VehicleSpec:
         if not isinstance(body, int) or isinstance(body, bool) or not 0 <= body < len(bodies):
             raise ValueError(f"{label}: axles[{i}].body = {str(body)[:20]} must be a body index from 0 to "
                              f"{len(bodies) - 1}")  # fmt: skip
-        values = {field: _number(label, f"axles[{i}].{key}", axle, key, optional=key == "tyre_damping_N_s_per_m")
-                  for key, field in AXLE_KEYS.items()}  # fmt: skip
+        values = {field: _number(label, f"axles[{i}].{key}", axle, key) for key, field in AXLE_KEYS.items()}
+        values["tyre_damping"] = values["tyre_damping"] or 0.0
         axles.append(Axle(body, **values))
     articulation = _articulation(label, data.get("articulation"), len(bodies))
+    if articulation is not None and (bodies[0].cg_height is None) != (articulation.height is None):
+        given, missing = (("articulation.height_m", "cg_height_m") if bodies[0].cg_height is None
+                          else ("cg_height_m", "articulation.height_m"))  # fmt: skip
+        raise ValueError(f"{label}: {given} is given but {missing} is not: a braking load transfer needs the "
+                         "bodies' cg_height_m and the articulation's height_m together")  # fmt: skip
     _check_support(label, bodies, axles, articulation)
     spec = VehicleSpec(str(data.get("name", label))[:80], str(data.get("source", ""))[:200], tuple(bodies),
                        tuple(axles), articulation, label)  # fmt: skip
@@ -137,7 +153,7 @@ def _articulation(label: str, joint, bodies: int) -> Articulation | None:
         return None
     if not isinstance(joint, dict) or {"tractor", "trailer", "position_m"} - set(joint):
         raise ValueError(f"{label}: articulation must be null or {{tractor, trailer, position_m}}")
-    known_keys(label, "articulation.", joint, {"tractor", "trailer", "position_m"})
+    known_keys(label, "articulation.", joint, {"tractor", "trailer", "position_m", "height_m"})
     for key in ("tractor", "trailer"):
         index = joint[key]
         if not isinstance(index, int) or isinstance(index, bool) or not 0 <= index < bodies:
@@ -147,7 +163,17 @@ def _articulation(label: str, joint, bodies: int) -> Articulation | None:
         raise ValueError(f"{label}: articulation.tractor and .trailer are both body {joint['tractor']}; "
                          "a body cannot rest on itself")  # fmt: skip
     return Articulation(joint["tractor"], joint["trailer"],
-                        _number(label, "articulation.position_m", joint, "position_m"))  # fmt: skip
+                        _number(label, "articulation.position_m", joint, "position_m"),
+                        _number(label, "articulation.height_m", joint, "height_m"))  # fmt: skip
+
+
+def _check_heights(label: str, bodies: list[dict]) -> None:
+    """Every body's cg_height_m or none (a braking load transfer needs them all)."""
+    given = ["cg_height_m" in body for body in bodies]
+    if any(given) and not all(given):
+        missing = ", ".join(f"bodies[{i}].cg_height_m" for i, has in enumerate(given) if not has)
+        raise ValueError(f"{label}: {missing} is missing: give every body's cg_height_m (for a braking load "
+                         "transfer) or none (braking kinematics only)")  # fmt: skip
 
 
 def _check_support(label: str, bodies: list[Body], axles: list[Axle], articulation: Articulation | None) -> None:
@@ -181,11 +207,11 @@ def _objects(label, key, items):
     return items
 
 
-def _number(label, where, mapping, key, optional=False):
+def _number(label, where, mapping, key):
     """The value of ``key``, a finite number within its plausible range (:data:`RANGES`), with a unit hint."""
     if key not in mapping:
-        if optional:
-            return 0.0
+        if key in OPTIONAL:
+            return None
         raise ValueError(f"{label}: {where} is missing")
     value = mapping[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or abs(value) == float("inf"):

@@ -37,11 +37,14 @@ GRAVITY = 9.81
 
 @dataclass(frozen=True)
 class Body:
-    """A rigid body: mass (kg), pitch inertia about its centre (kg·m², 0 for bounce only) and ξ of its centre (m)."""
+    """A rigid body: mass (kg), pitch inertia about its centre (kg·m², 0 for bounce only), ξ of its centre (m)
+    and the height of its centre of mass above the road (m; None when not known: braking is then kinematics
+    only)."""
 
     mass: float
     pitch_inertia: float
     centre: float
+    cg_height: float | None = None
 
 
 @dataclass(frozen=True)
@@ -59,11 +62,13 @@ class Axle:
 
 @dataclass(frozen=True)
 class Articulation:
-    """Body ``trailer`` rests on body ``tractor`` at ξ = ``position`` (m), free to pitch."""
+    """Body ``trailer`` rests on body ``tractor`` at ξ = ``position`` (m), free to pitch; the coupling is
+    ``height`` m above the road (None when not known)."""
 
     tractor: int
     trailer: int
     position: float
+    height: float | None = None
 
 
 def assemble(
@@ -130,6 +135,7 @@ def assemble(
         raise ValueError(f"{name}: a static wheel load is not positive ({np.round(static_loads)} N); check positions")
 
     positions = np.array([a.position for a in axles], dtype=float)
+    braking = _braking(bodies, axles, articulation, static_loads, gravity, index)
     return LumpedVehicle(
         mass=reduce(mass),
         damping=reduce(damping),
@@ -140,7 +146,34 @@ def assemble(
         axle_offsets=positions - positions.min(),
         static_loads=static_loads,
         name=name,
+        braking=None if braking is None else transform.T @ braking,
     )
+
+
+def _braking(bodies, axles, articulation, static_loads, gravity, index) -> np.ndarray | None:
+    """The generalized forces (full coordinates) per m/s² of forward acceleration a, or None without heights.
+
+    Body i's inertia −m_i a acts at its height h_i; its axles' own inertia is taken at the road. The tyres
+    brake in proportion to their static loads P_j (one friction utilisation a/g for all), at the road, so the
+    articulation carries H_i = a (M_i − ΣP_j/g) forward on body i (M_i: the body and its axles). About the
+    road, body i then feels the pitch moment a (m_i h_i − H_i h_a / a): nose-down under braking, and over
+    the whole vehicle a Σ m_i h_i, which the axle loads' change balances. A body without pitch takes none.
+    """
+    if any(body.cg_height is None for body in bodies):
+        return None
+    if articulation is not None and articulation.height is None:
+        return None
+    forces = np.zeros(len(index))
+    for b, body in enumerate(bodies):
+        if ("pitch", b) not in index:
+            continue
+        moment = body.mass * body.cg_height
+        if articulation is not None and b in (articulation.tractor, articulation.trailer):
+            carried = sum(axle.mass for axle in axles if axle.body == b)
+            braked = sum(load for load, axle in zip(static_loads, axles, strict=True) if axle.body == b) / gravity
+            moment -= (body.mass + carried - braked) * articulation.height
+        forces[index["pitch", b]] = moment
+    return forces
 
 
 def quarter_car(
@@ -173,14 +206,17 @@ def two_axle(
     suspension_damping: tuple[float, float] = (15.0e3, 30.0e3),
     tyre_stiffness: tuple[float, float] = (1.75e6, 3.5e6),
     tyre_damping: tuple[float, float] = (0.0, 0.0),
+    cg_height: float = 1.6,
     gravity: float = GRAVITY,
     keep: bool = False,
 ) -> LumpedVehicle:
-    """A two-axle rigid truck (4 DOF): body bounce and pitch, and two axles."""
+    """A two-axle rigid truck (4 DOF): body bounce and pitch, and two axles; the laden body's centre of mass
+    ``cg_height`` m above the road."""
     check_number("body_mass", body_mass, 0, low_open=True)
     check_number("pitch_inertia", pitch_inertia, 0, low_open=True)
     check_number("axle_spacing", axle_spacing, 0, low_open=True)
     check_number("centre_behind_front", centre_behind_front, 0, axle_spacing, low_open=True, high_open=True)
+    check_number("cg_height", cg_height, 0, 5)
     pairs = {"axle_masses": axle_masses, "suspension_stiffness": suspension_stiffness,
              "suspension_damping": suspension_damping, "tyre_stiffness": tyre_stiffness,
              "tyre_damping": tyre_damping}  # fmt: skip
@@ -195,7 +231,8 @@ def two_axle(
             strict=True,
         )
     ]
-    return _built(([Body(body_mass, pitch_inertia, centre_behind_front)], axles, None, "two-axle truck"), gravity, keep)
+    body = Body(body_mass, pitch_inertia, centre_behind_front, cg_height)
+    return _built(([body], axles, None, "two-axle truck"), gravity, keep)
 
 
 def _built(parts, gravity, keep: bool = False):
@@ -211,15 +248,16 @@ def five_axle(gravity: float = GRAVITY, keep: bool = False) -> LumpedVehicle:
 
     About 38.7 t: tractor body 6.5 t, trailer body 28 t (centre 9.5 m back), axles 0.7, 1.1 and
     3 × 0.8 t. Axles at 0, 3.6 m (tractor) and 10.7, 12.0, 13.3 m (trailer); fifth wheel at 3.3 m.
-    Static axle loads 49, 111, 75, 73 and 72 kN; body modes 1.6–1.8 Hz, axle hop 9–12 Hz.
+    Static axle loads 49, 111, 75, 73 and 72 kN; body modes 1.6–1.8 Hz, axle hop 9–12 Hz. Centres of mass
+    1.1 m (tractor) and 2.0 m (laden trailer) above the road, the fifth wheel 1.2 m.
     """
-    bodies = [Body(6_500.0, 20_000.0, 1.6), Body(28_000.0, 420_000.0, 9.5)]
+    bodies = [Body(6_500.0, 20_000.0, 1.6, 1.1), Body(28_000.0, 420_000.0, 9.5, 2.0)]
     axles = [
         Axle(0, 0.0, 700.0, 0.6e6, 10.0e3, 1.75e6),
         Axle(0, 3.6, 1100.0, 1.5e6, 25.0e3, 3.5e6),
         *(Axle(1, position, 800.0, 1.0e6, 15.0e3, 3.5e6) for position in (10.7, 12.0, 13.3)),
     ]
-    return _built((bodies, axles, Articulation(0, 1, 3.3), "five-axle articulated truck"), gravity, keep)
+    return _built((bodies, axles, Articulation(0, 1, 3.3, 1.2), "five-axle articulated truck"), gravity, keep)
 
 
 def sdof(gravity: float = GRAVITY) -> LumpedVehicle:
@@ -311,6 +349,7 @@ def scaled(v: LumpedVehicle, mass: float, bounce_frequency: float, bounce_dampin
         axle_offsets=v.axle_offsets,
         static_loads=v.static_loads * mass_factor,
         name=v.name,
+        braking=None if v.braking is None else v.braking * mass_factor,
     )
 
 

@@ -55,8 +55,19 @@ def traffic_summary(result: Result) -> dict | None:
                          for number, (vehicle, mover) in enumerate(zip(traffic.vehicles, traffic.movers, strict=True),
                                                                    start=1)],
             "duration_s": traffic.duration,
-            "braking": "kinematics only: no load transfer between axles; the braking forces on the deck are not "
-                       "modelled"}  # fmt: skip
+            "braking": braking_words(traffic)}
+
+
+def braking_words(traffic) -> str:
+    """How the traffic's braking is modelled, in words."""
+    unmodelled = traffic.braking_unmodelled
+    if not any(m.acceleration_m_per_s2 for m in traffic.movers):
+        return "none: every vehicle keeps its speed"
+    how = ("load transfer between axles through each vehicle's pitch dynamics" if not unmodelled else
+           f"kinematics only for vehicle(s) {', '.join(map(str, unmodelled))} (no cg_height_m: no load transfer "
+           "between axles)" + ("; load transfer through the others' pitch dynamics" if traffic.transfers_load
+                               else ""))  # fmt: skip
+    return how + "; the braking forces on the deck itself are not modelled"
 
 
 def traffic_lines(result: Result) -> list[str]:
@@ -69,8 +80,8 @@ def traffic_lines(result: Result) -> list[str]:
             for i in range(len(movers) - 1)]  # fmt: skip
     line = (f"Traffic    {len(traffic.vehicles)} vehicle(s) at {first.speed_m_per_s:.3g} m/s"
             + (f", gaps {', '.join(gaps)} m" if gaps else "")
-            + (f", acceleration {first.acceleration_m_per_s2:g} m/s² (kinematics only: no load transfer between "
-               "axles)" if first.acceleration_m_per_s2 else "")
+            + (f", acceleration {first.acceleration_m_per_s2:g} m/s² ({braking_words(traffic)})"
+               if any(m.acceleration_m_per_s2 for m in movers) else "")
             + f"; the run lasts {traffic.duration:.3g} s; y_st under all of them where they stand")
     return [line]
 

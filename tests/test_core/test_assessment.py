@@ -114,7 +114,8 @@ def test_a_misspelt_vehicle_key_exits_2_and_names_it_with_the_nearest_key(tmp_pa
     (lambda d: d["bodies"][0].update(mass_kg=40), "bodies[0].mass_kg = 40 is out of range; expected 200 to 150000 kg"
                                                   " (did you mean 40 t = 40000 kg?)"),
     (lambda d: d["axles"][0].update(mass_kg=40e6), "axles[0].mass_kg = 4e+07 is out of range"),
-    (lambda d: d["bodies"].append({"mass_kg": 5000, "pitch_inertia_kg_m2": 0, "centre_m": 9}), "body 1 has no axles"),
+    (lambda d: d["bodies"].append({"mass_kg": 5000, "pitch_inertia_kg_m2": 0, "centre_m": 9, "cg_height_m": 1.5}),
+     "body 1 has no axles"),
     (lambda d: d.update(colour="red"), "unknown key colour"),
 ], ids=["body-in-tonnes", "axle-of-40000-t", "body-without-axles", "unknown-top-key"])  # fmt: skip
 def test_an_implausible_vehicle_file_is_named(tmp_path, change, words):

@@ -143,11 +143,11 @@ def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path):
     expected = simulate(case, traffic=platoon(case, 3, 10.0))
     assert summary["std_error"] == pytest.approx(expected.std_error, rel=1e-9)
     assert [(row["vehicle"], row["axle"]) for row in summary["wheel_loads"]][4:7] == [(1, 5), (2, 1), (2, 2)]
-    assert len(summary["traffic"]["vehicles"]) == 3 and "kinematics only" in summary["traffic"]["braking"]
+    assert len(summary["traffic"]["vehicles"]) == 3 and summary["traffic"]["braking"].startswith("none")
     header = csv.read_text().splitlines()[0].split(",")
     assert {"x_1", "speed_1", "x_3", "speed_3", "P_coupled_15"} <= set(header)
     braking = vbi("--vehicle", "two-axle", "--acceleration", "-3")
-    assert braking.returncode == 0 and "acceleration -3 m/s² (kinematics only" in braking.stdout
+    assert braking.returncode == 0 and "acceleration -3 m/s² (load transfer between axles" in braking.stdout
     for bad, words in ((["--platoon", "2"], "needs --gap-m"), (["--gap-m", "5"], "give --platoon N"),
                        (["--platoon", "30", "--gap-m", "5"], "platoon = 30 is out of range"),
                        (["--platoon", "2", "--gap-m", "-1"], "gap_m = -1 is out of range"),
