@@ -41,7 +41,8 @@ class ModalBridge:
     frequencies : ndarray, shape (modes,)
         Undamped natural circular frequencies ω_n (rad/s), positive.
     damping : ndarray, shape (modes,)
-        Modal damping ratios ζ_n, in [0, 1).
+        Modal damping ratios ζ_n, 0 to MAX_MODE_DAMPING (above 1 a mode is overdamped, as Rayleigh damping
+        makes the fastest ones).
     modal_masses : ndarray, shape (modes,)
         M_n = ∫ m φ_n² dx (kg), positive.
     shape, slope : callable
@@ -83,7 +84,7 @@ class ModalBridge:
             )
         for n in range(modes):
             check_number(f"frequencies[{n}]", self.frequencies[n], 0, low_open=True)
-            check_number(f"damping[{n}]", self.damping[n], 0, 1, high_open=True)
+            check_number(f"damping[{n}]", self.damping[n], 0, MAX_MODE_DAMPING)
             check_number(f"modal_masses[{n}]", self.modal_masses[n], 0, low_open=True)
         if self.response_point is None:
             object.__setattr__(self, "response_point", self.span / 2)
@@ -270,25 +271,56 @@ class ModalBridge:
         return bank.take(0)
 
 
+MAX_MODE_DAMPING = 100.0  # a mode's ratio from Rayleigh's coefficients may exceed 1 (overdamped) far up
+CRITICAL_BAND = 1e-6  # a ratio this close to 1 is taken at 1 ± CRITICAL_BAND: its two poles stay apart
+
+
+def mode_poles(frequencies: np.ndarray, damping: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each mode's two poles λ₁, λ₂ (its impulse response is (e^{λ₁t} − e^{λ₂t})/(λ₁ − λ₂)): a conjugate
+    pair −ζω ± iω_d below critical damping, two real ones −ζω ± ω√(ζ² − 1) above it. A ratio within
+    CRITICAL_BAND of 1 is moved to the band's edge (the response changes by about that fraction)."""
+    near = np.abs(damping - 1) < CRITICAL_BAND
+    damping = np.where(near, np.where(damping < 1, 1 - CRITICAL_BAND, 1 + CRITICAL_BAND), damping)
+    spread = frequencies * np.sqrt((damping**2 - 1).astype(complex))  # i ω_d below critical, real above
+    spread = np.where(damping < 1, 1j * np.abs(spread.imag), spread.real)
+    return -damping * frequencies + spread, -damping * frequencies - spread
+
+
 def modal_filter(frequencies: np.ndarray, damping: np.ndarray, dt: np.ndarray, n: int) -> FilterBank:
     """Filters from modal forces g_n (N/kg) to [q_n; q̇_n] for a batch: arrays (B, modes), dt (B,)."""
-    omega_d = frequencies * np.sqrt(1 - damping**2)
-    poles = -damping * frequencies + 1j * omega_d
-    kernel, start = exponential_kernels(poles, dt[:, None], n)  # (B, modes, n)
-    # h = Im(e^{λt})/ω_d is the displacement impulse response, ḣ = Im(λ e^{λt})/ω_d
-    scale = poles[:, None, :, None] ** np.array([0, 1])[None, :, None, None] / omega_d[:, None, :, None]
-    return FilterBank(np.imag(scale * kernel[:, None]), np.imag(scale * start[:, None]), diagonal=True)
+    first, second = mode_poles(frequencies, damping)
+    kernels = [exponential_kernels(poles, dt[:, None], n) for poles in (first, second)]  # (B, modes, n) each
+    # h = (e^{λ₁t} − e^{λ₂t})/(λ₁ − λ₂) is the displacement impulse response, ḣ the same with λ₁, λ₂ as weights
+    gap = (first - second)[:, None, :, None]
+
+    def combined(part):
+        one, two = kernels[0][part][:, None], kernels[1][part][:, None]
+        power = np.array([0, 1])[None, :, None, None]
+        return np.real((first[:, None, :, None] ** power * one - second[:, None, :, None] ** power * two) / gap)
+
+    return FilterBank(combined(0), combined(1), diagonal=True)
 
 
 def modal_recursion(frequencies: np.ndarray, damping: np.ndarray, dt: np.ndarray, modal_masses: np.ndarray):
     """What :mod:`core.compiled` needs to filter wheel loads to modal [q_n; q̇_n] by recursion, for a batch
     (arrays (B, modes), dt (B,)): the poles λ, e^{λΔt} and the hold's head and body weights
-    (B, 4, modes), and 1/M_n and 1/ω_d (B, 2, modes)."""
-    damped = frequencies * np.sqrt(1 - damping**2)
-    poles = -damping * frequencies + 1j * damped
-    head, body = hold_weights(poles, dt[:, None])
-    complex_part = np.stack([poles, np.exp(poles * dt[:, None]), head, body], axis=1)
-    return complex_part, np.stack([1 / modal_masses, 1 / damped], axis=1)
+    (B, 4, modes), and 1/M_n and 1/ω_d (B, 2, modes). An overdamped mode's two real poles are packed
+    into one complex number each (λ₁ + iλ₂, whose negative imaginary part marks it), its body weight is
+    multiplied by e^{λΔt}, and 1/(λ₁ − λ₂) stands for 1/ω_d."""
+    first, second = mode_poles(frequencies, damping)
+    over = (first.imag == 0)[:, None, :]
+    dt = dt[:, None]
+    parts = []
+    for pole in (first, second):
+        head, body = hold_weights(pole, dt)
+        growth = np.exp(pole * dt)
+        if over.any():  # a fast real pole's body weight overflows alone: an overdamped mode carries e^{λΔt}·body
+            mu = pole.real * dt
+            body = np.where(over[:, 0], (np.expm1(mu) / np.where(mu == 0, 1.0, mu)) ** 2 * dt, body)
+        parts.append(np.stack([pole, growth, head, body], axis=1))
+    packed = np.where(over, parts[0].real + 1j * parts[1].real, parts[0])
+    scale = 1 / np.where(first.imag == 0, (first - second).real, np.abs(first.imag))
+    return packed, np.stack([1 / modal_masses, scale], axis=1)
 
 
 ELEMENTS_PER_SPAN = 40

@@ -43,7 +43,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from .bridge import ModalBridge
+from .bridge import MAX_MODE_DAMPING, ModalBridge
 from .crossing import Crossing
 from .modes_file import ModeTable
 from .parameters import NONDIMENSIONAL, PARAMETERS
@@ -172,8 +172,9 @@ class Case:
         if self.modes_table is not None:
             raise ValueError("a modes file gives its own damping: drop mode_damping and rayleigh")
         if self.mode_damping is not None:
-            ratios = tuple(float(check_number(f"mode_damping[{n}]", value, 0, 1, high_open=True))
-                           for n, value in enumerate(self.mode_damping))  # fmt: skip
+            ratios = tuple(float(check_number(f"mode_damping[{n}]", value, 0, 1 if n == 0 else MAX_MODE_DAMPING,
+                                              high_open=n == 0))
+                           for n, value in enumerate(self.mode_damping))  # mode 1 vibrates; others may not  # fmt: skip
             if len(ratios) != self.modes:
                 raise ValueError(f"mode_damping gives {len(ratios)} ratios for {self.modes} modes; give one per mode")
             object.__setattr__(self, "mode_damping", ratios)
@@ -184,7 +185,11 @@ class Case:
         a, b = (check_number(name, value, 0) for name, value in zip(("rayleigh a", "rayleigh b"), self.rayleigh,
                                                                     strict=True))  # fmt: skip
         object.__setattr__(self, "rayleigh", (a, b))
-        object.__setattr__(self, "zeta_b", a / (2 * self.omega_1) + b * self.omega_1 / 2)
+        first = a / (2 * self.omega_1) + b * self.omega_1 / 2
+        if not first < 1:
+            raise ValueError(f"Rayleigh damping a = {a:g}/s, b = {b:g} s gives mode 1 ζ = {first:.4g}; expected "
+                             "below 1 (the bridge's first mode must vibrate)")  # fmt: skip
+        object.__setattr__(self, "zeta_b", first)
 
     def bridge_damping(self, frequencies) -> tuple[float, ...] | None:
         """Each mode's damping ratio for modes of ``frequencies`` (rad/s), when not zeta_b for all; checked."""
@@ -194,10 +199,11 @@ class Case:
             return None
         a, b = self.rayleigh
         ratios = tuple(float(a / (2 * w) + b * w / 2) for w in frequencies)
-        for n, ratio in enumerate(ratios):
-            if not 0 <= ratio < 1:
+        for n, ratio in enumerate(ratios):  # above 1 a mode is overdamped (core.bridge.mode_poles)
+            if not 0 <= ratio <= (1 if n == 0 else MAX_MODE_DAMPING) or (n == 0 and ratio == 1):
                 raise ValueError(f"Rayleigh damping a = {a:g}/s, b = {b:g} s gives mode {n + 1} "
-                                 f"(ω = {frequencies[n]:.4g} rad/s) ζ = {ratio:.4g}; expected 0 to 1")  # fmt: skip
+                                 f"(ω = {frequencies[n]:.4g} rad/s) ζ = {ratio:.4g}; expected 0 to "
+                                 f"{'below 1' if n == 0 else f'{MAX_MODE_DAMPING:g}'}")  # fmt: skip
         return ratios
 
     @classmethod

@@ -124,6 +124,8 @@ def _modal_recursion(force, lo, hi, mode, inverse_damped, u, q, q_rate, mark):
     that sets the pace). ``mode`` holds λ, e^{λΔt} and the head and body weights; returns the state at
     ``mark``."""
     lam, a, h, b = mode[0], mode[1], mode[2], mode[3]
+    if lam.imag < 0:
+        return _overdamped_recursion(force, lo, hi, mode, inverse_damped, u, q, q_rate, mark)
     rate_real, rate_imag = lam.real * inverse_damped, lam.imag * inverse_damped
     if lo == 0:
         u_real, u_imag = -h.real * force[0], -h.imag * force[0]
@@ -141,6 +143,31 @@ def _modal_recursion(force, lo, hi, mode, inverse_damped, u, q, q_rate, mark):
         q_rate[k] = rate_real * z_imag + rate_imag * z_real
         if k + 1 == mark:
             marked = complex(u_real, u_imag)
+    return marked
+
+
+@njit(cache=True)
+def _overdamped_recursion(force, lo, hi, mode, inverse_gap, u, q, q_rate, mark):
+    """:func:`_modal_recursion` of an overdamped mode: its two real poles' recursions, packed as the real
+    and imaginary parts of ``mode`` (its body weights multiplied by e^{λΔt}: alone, a fast pole's overflows)
+    and of the state, with q = (z₁ − z₂)/(λ₁ − λ₂) and
+    q̇ = (λ₁z₁ − λ₂z₂)/(λ₁ − λ₂)."""
+    lam, a, h, b = mode[0], mode[1], mode[2], mode[3]
+    if lo == 0:
+        u_one, u_two = -h.real * force[0], -h.imag * force[0]
+    else:
+        u_one, u_two = u.real, u.imag
+    marked = complex(u_one, u_two)
+    for k in range(lo, hi):
+        g = force[k]
+        if 0 < k < hi - 1:
+            g -= (force[k + 1] - 2.0 * g + force[k - 1]) * (1.0 / 12.0)
+        z_one, z_two = h.real * g + u_one, h.imag * g + u_two
+        u_one, u_two = a.real * u_one + b.real * g, a.imag * u_two + b.imag * g  # b holds e^{λΔt}·body
+        q[k] = (z_one - z_two) * inverse_gap
+        q_rate[k] = (lam.real * z_one - lam.imag * z_two) * inverse_gap
+        if k + 1 == mark:
+            marked = complex(u_one, u_two)
     return marked
 
 

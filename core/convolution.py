@@ -43,8 +43,14 @@ def exponential_kernels(poles: np.ndarray, dt: float, n: int) -> tuple[np.ndarra
     """
     poles = np.asarray(poles, dtype=complex)
     head, body = hold_weights(poles, dt)
-    powers = np.exp((poles * np.asarray(dt))[..., None] * np.arange(n))
-    kernel = body[..., None] * powers
+    mu = poles * np.asarray(dt)
+    powers = np.exp(mu[..., None] * np.arange(n))
+    # body·e^{λmΔt} = ((e^{μ} − 1)/μ)² Δt · e^{μ(m−1)}: the same, without body's overflow for a fast real pole
+    small = np.abs(mu) < _SMALL
+    safe = np.where(small, 1.0, mu)
+    first = np.where(small, body * np.exp(mu), (np.expm1(safe) / safe) ** 2 * np.asarray(dt))
+    kernel = np.empty(powers.shape, dtype=complex)
+    kernel[..., 1:] = first[..., None] * powers[..., :-1]
     kernel[..., 0] = head
     start = -head[..., None] * powers
     return kernel, start
@@ -58,7 +64,8 @@ def hold_weights(poles: np.ndarray, dt) -> tuple[np.ndarray, np.ndarray]:
     safe = np.where(small, 1.0, mu)
     # ∫_0^1 e^{μv} (1 - v) dv and ∫_{-1}^{1} e^{μv} (1 - |v|) dv
     head = np.where(small, 0.5 + mu / 6, (np.expm1(safe) - safe) / safe**2) * dt
-    body = np.where(small, 1.0 + mu**2 / 12, (2 * np.sinh(safe / 2) / safe) ** 2) * dt
+    with np.errstate(over="ignore", invalid="ignore"):  # a pole far beyond the step: callers use e^{λΔt}·body
+        body = np.where(small, 1.0 + mu**2 / 12, (2 * np.sinh(safe / 2) / safe) ** 2) * dt
     return head, body
 
 

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bridge import ModalBridge
+from .bridge import MAX_MODE_DAMPING, ModalBridge
 from .files import FileError, csv_rows, is_number, numbers_of, parse_keyed, read_text
 from .validation import check_number, known_keys, suggestion
 
@@ -84,7 +84,8 @@ class ModeTable:
             check_number(f"frequency_hz of mode {n + 1}", self.frequencies[n], 0, low_open=True)
             check_number(f"modal_mass_kg of mode {n + 1}", self.modal_masses[n], 0, low_open=True)
             if self.damping is not None:
-                check_number(f"damping of mode {n + 1}", self.damping[n], 0, 1, high_open=True)
+                check_number(f"damping of mode {n + 1}", self.damping[n], 0, 1 if n == 0 else MAX_MODE_DAMPING,
+                             high_open=n == 0)
             if len(self.shapes[n]) != len(self.x):
                 raise ValueError(f"mode {n + 1} has {len(self.shapes[n])} values for {len(self.x)} stations")
             if not all(math.isfinite(value) for value in self.shapes[n]):

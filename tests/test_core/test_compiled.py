@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from core import Case, vehicles
@@ -15,11 +15,13 @@ from core.crossing import Grid
 @settings(max_examples=25, deadline=None)
 @given(
     frequency=st.floats(1.0, 400.0),
-    damping=st.floats(0.0, 0.9),
+    damping=st.floats(0.0, 50.0),  # above 1, overdamped: two real poles
     dt=st.floats(1e-4, 2e-2),
     n=st.integers(3, 600),
     seed=st.integers(0, 2**16),
 )
+@example(frequency=100.0, damping=1.0, dt=1e-3, n=300, seed=1)  # critical: moved to the band's edge
+@example(frequency=400.0, damping=50.0, dt=2e-2, n=50, seed=2)  # a pole far beyond the step
 def test_the_modal_recursion_equals_the_fft_convolution(frequency, damping, dt, n, seed):
     rng = np.random.default_rng(seed)
     forces = rng.standard_normal((1, 1, n))  # a unit modal mass, a unit shape: the loads are the forces

@@ -234,8 +234,10 @@ def test_rayleigh_and_mode_by_mode_damping_reach_every_mode_and_round_trip(tmp_p
     done = subprocess.run(command, capture_output=True, text=True, cwd=root, timeout=120)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["std_error"] == pytest.approx(simulate(case).std_error, rel=1e-12)
-    with pytest.raises(ValueError, match="gives mode 4"):  # the first mode past ζ = 1: ζ_4 = 0.01 · 320 / 2
-        Case(modes=5, rayleigh=(0.0, 0.01)).bridge()
+    overdamped = Case(modes=5, rayleigh=(0.0, 0.01)).bridge().damping  # ζ_4 = 0.01 · 320 / 2: past critical
+    assert overdamped[3] == pytest.approx(1.6) and overdamped[0] < 1
+    with pytest.raises(ValueError, match="gives mode 15 .* expected 0 to 100"):  # 0.05 · 4500 / 2
+        Case(modes=20, rayleigh=(0.0, 0.05)).bridge()
 
 
 def test_the_platoon_study_gives_each_gap_the_platoons_own_run(tmp_path):
