@@ -241,35 +241,83 @@ class Traffic:
 
 
 MAX_GAP = 1000.0  # m
+RINGING_PERIODS = 5  # the run goes on this many periods of the bridge's first mode after the last vehicle stops
 
 
-def platoon(case, count: int, gap_m: float = 0.0, acceleration: float = 0.0, duration_s: float | None = None):
+def platoon(case, count: int, gap_m: float = 0.0, acceleration: float = 0.0, duration_s: float | None = None,
+            meeting: bool = False):  # fmt: skip
     """The :class:`core.crossing.Crossing` of ``count`` copies of ``case``'s vehicle, ``gap_m`` from one vehicle's
     rear axle to the next one's front axle, all at the case's speed and ``acceleration`` (m/s²), the first one's
-    front axle at the entry at t = 0, over the case's bridge and road (whose approach must be level)."""
-    count = check_integer("platoon", count, 1, MAX_VEHICLES)
+    front axle at the entry at t = 0, over the case's bridge and road (whose approach must be level). With
+    ``meeting``, one more copy enters from the far end at t = 0 at the case's speed, never braking: the first
+    two front axles meet at midspan. A platoon that stops on the bridge is followed for RINGING_PERIODS of the
+    bridge's first mode after it stops, unless ``duration_s`` says otherwise."""
+    count = check_integer("platoon", count, 1, MAX_VEHICLES - 1 if meeting else MAX_VEHICLES)
     gap_m = check_number("gap_m", gap_m, 0, MAX_GAP)
     from .crossing import Crossing
 
     single = case.crossing()
     if single.approach:
         raise ValueError("a platoon starts with its vehicles on the level approach: drop the rough approach")
-    vehicle = single.vehicle
-    movers = tuple(Mover(-i * (vehicle.wheelbase + gap_m), single.speed, acceleration) for i in range(count))
-    traffic = Traffic((vehicle,) * count, movers, single.bridge.span, duration_s)
+    vehicle, span = single.vehicle, single.bridge.span
+    movers = [Mover(-i * (vehicle.wheelbase + gap_m), single.speed, acceleration) for i in range(count)]
+    if meeting:
+        movers.append(Mover(0.0, single.speed, 0.0, "-x"))
+    vehicles = (vehicle,) * len(movers)
+    if duration_s is None:
+        probe = Traffic(vehicles, tuple(movers), span, duration_s=1.0)
+        if not math.isfinite(probe.natural_duration):
+            stopped = max(m.stops_at for m in movers if math.isfinite(m.stops_at))
+            duration_s = min(stopped + RINGING_PERIODS * 2 * math.pi / float(single.bridge.frequencies.min()), 3600.0)
+    traffic = Traffic(vehicles, tuple(movers), span, duration_s)
     return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
                     traffic=traffic)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class TrafficLayout:
+    """The traffic the dashboard builds around a case's vehicle (hashable, so a solve of it is cached): a
+    platoon of ``count`` at ``gap_m``, braking at ``deceleration_m_per_s2`` (0: none), and with ``meeting``
+    one more vehicle from the far end (see :func:`platoon`)."""
+
+    count: int = 1
+    gap_m: float = 10.0
+    deceleration_m_per_s2: float = 0.0
+    meeting: bool = False
+
+    def __post_init__(self):
+        check_integer("platoon", self.count, 1, 6)
+        check_number("gap_m", self.gap_m, 0, MAX_GAP)
+        check_number("deceleration_m_per_s2", self.deceleration_m_per_s2, 0, MAX_DECELERATION)
+
+    @property
+    def single(self) -> bool:
+        """One vehicle at one speed: the case's own crossing."""
+        return self.count == 1 and not self.meeting and self.deceleration_m_per_s2 == 0
+
+    def crossing(self, case):
+        """The traffic's :class:`core.crossing.Crossing` over ``case``'s bridge and road (the case's own when
+        :attr:`single`)."""
+        if self.single:
+            return case.crossing()
+        return platoon(case, self.count, self.gap_m, -self.deceleration_m_per_s2, meeting=self.meeting)
 
 
 MAX_GAPS = 1000
 
 
-def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(), progress=None):
+PLATOON_ROWS = ("std_error", "max_error", "converged", "iterations", "window_passes")
+GAPS_PER_TASK = 5  # with an executor: a task is a few gaps, so progress and cancel come often
+
+
+def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(), progress=None, cancelled=None,
+                  executor=None):  # fmt: skip
     """The platoon study: ``count`` copies of ``case``'s vehicle at each gap of ``gaps`` (m), one run each, as a
     :class:`core.sweep.SweepTable` with a ``gap_m`` column beside the case's (each gap's crossing lasts its own
-    time, so the runs are not batched). Effects add their DAF columns as in :func:`core.sweep.sweep`."""
+    time, so the runs are not batched). Effects add their DAF columns as in :func:`core.sweep.sweep`.
+    ``cancelled`` is checked between gaps (the table then holds the gaps done); with ``executor``
+    (a concurrent.futures Executor) the gaps run there, GAPS_PER_TASK to a task."""
     from .effects import parse_effects
-    from .simulate import DEFAULT_TOL, simulate
     from .sweep import NONDIMENSIONAL, SweepTable, effect_columns
 
     gaps = np.atleast_1d(np.asarray(gaps, dtype=float))
@@ -277,26 +325,52 @@ def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(
         raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
     for gap in (gaps.min(), gaps.max()):
         check_number("gap_m", float(gap), 0, MAX_GAP)
+        platoon(case, count, float(gap))  # the platoon is checked before anything is solved
     effects = parse_effects(effects)
-    crossings = [platoon(case, count, float(gap)) for gap in gaps]  # every one checked before any is solved
-    columns = {name: np.full(len(gaps), float(getattr(case, name))) for name in NONDIMENSIONAL}
-    columns["gap_m"] = gaps
-    rows = {name: [] for name in ("std_error", "max_error", "converged", "iterations", "window_passes")}
-    dafs = {name: [] for effect in effects for name in effect_columns(effect)}
-    for done, crossing in enumerate(crossings, start=1):
-        result = simulate(case, tol=DEFAULT_TOL if tol is None else tol, effects=effects, traffic=crossing)
-        for name in rows:
-            rows[name].append(getattr(result, name))
+    names = list(PLATOON_ROWS) + [name for effect in effects for name in effect_columns(effect)]
+    chunks = [gaps[i : i + GAPS_PER_TASK] for i in range(0, len(gaps), GAPS_PER_TASK)]
+    done_rows: list[dict] = []
+    complete = True
+    waiting = [executor.submit(platoon_rows, case, count, chunk, tol, effects) for chunk in chunks] \
+        if executor is not None else None  # fmt: skip
+    try:
+        for index, chunk in enumerate(chunks):
+            if cancelled is not None and cancelled():
+                complete = False
+                break
+            rows = waiting[index].result() if waiting is not None else platoon_rows(case, count, chunk, tol, effects)
+            done_rows += rows
+            if progress is not None:
+                progress(len(done_rows), len(gaps))
+    finally:
+        for future in waiting or ():
+            future.cancel()
+    done = len(done_rows)
+    columns = {name: np.full(done, float(getattr(case, name))) for name in NONDIMENSIONAL}
+    columns["gap_m"] = gaps[:done]
+    columns.update({name: np.array([row[name] for row in done_rows], dtype=float) for name in names})
+    columns["converged"] = columns["converged"].astype(bool)
+    for name in ("iterations", "window_passes"):
+        columns[name] = columns[name].astype(np.int64)
+    return SweepTable(columns, complete, len(gaps))
+
+
+def platoon_rows(case, count: int, gaps, tol, effects) -> list[dict]:
+    """Each gap's run of the platoon study: σ_ε, max|ε|, the solve's counts and the effects' DAF columns."""
+    from .simulate import DEFAULT_TOL, simulate
+    from .sweep import effect_columns
+
+    rows = []
+    for gap in gaps:
+        result = simulate(case, tol=DEFAULT_TOL if tol is None else tol, effects=effects,
+                          traffic=platoon(case, count, float(gap)))  # fmt: skip
+        row = {name: getattr(result, name) for name in PLATOON_ROWS}
         for k, effect in enumerate(effects):
             daf, peak, daf_max, daf_min = effect_columns(effect)
             history = result.effects[k]
             for column, which in ((daf, "peak"), (daf_max, "max"), (daf_min, "min")):
                 value = history.daf("coupled", which)
-                dafs[column].append(np.nan if value is None else value)
-            dafs[peak].append(history.peak("coupled"))
-        if progress is not None:
-            progress(done, len(crossings))
-    columns.update({name: np.array(values) for name, values in rows.items()})
-    columns["converged"] = columns["converged"].astype(bool)
-    columns.update({name: np.array(values, dtype=float) for name, values in dafs.items()})
-    return SweepTable(columns, True, len(gaps))
+                row[column] = np.nan if value is None else value
+            row[peak] = history.peak("coupled")
+        rows.append(row)
+    return rows

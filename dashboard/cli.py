@@ -214,9 +214,13 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
                         help="with --platoon: metres from one vehicle's rear axle to the next one's front axle, "
                         "0–1000")  # fmt: skip
     parser.add_argument("--acceleration", type=_number, default=None, metavar="A",
-                        help="the vehicle's (or platoon's) constant acceleration (m/s², −10 to 10; negative "
-                        "brakes, and a vehicle that stops stays where it is); braking is kinematics only, with no "
-                        "load transfer between axles [default: 0]")  # fmt: skip
+                        help="the vehicle's (or platoon's) constant acceleration from t = 0 (m/s², −10 to 10; "
+                        "negative brakes, and a vehicle that stops stays where it is, the run following the bridge "
+                        "for 5 of its periods more); axle loads transfer through the vehicle's pitch when its "
+                        "bodies' heights are known (cg_height_m), else braking is kinematics only [default: 0]")
+    parser.add_argument("--meeting", action="store_true", default=None,
+                        help="one more copy of the vehicle enters from the far end at t = 0 at the same speed "
+                        "(the two meet at midspan); the road must be level")  # fmt: skip
     parser.add_argument("--method", choices=METHODS, default=None,
                         help="coupling route [default: iterative, or the scenario's]")  # fmt: skip
     parser.add_argument("--tol", type=_number, default=None,
@@ -292,7 +296,7 @@ MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", 
 # seen as given even when its value equals the default.
 CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
               *(o[2:].replace("-", "_") for o in BRIDGE_OPTIONS), "modes", *MODEL_DEFAULTS, "vehicle_file", "spans",
-              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration",
+              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration", "meeting",
               "rayleigh")  # fmt: skip
 
 
@@ -490,9 +494,10 @@ def model_command(case: Case) -> list[str]:
     return words
 
 
-def report_command(case: Case, solver: dict, title: str, notes: str, out: str) -> str:
-    """The exact `vbi report` command that regenerates a report, quoted for a POSIX shell."""
-    words = ["vbi", "report", *case_command(case, solver), "--title", title]
+def report_command(case: Case, solver: dict, title: str, notes: str, out: str, traffic=None) -> str:
+    """The exact `vbi report` command that regenerates a report, quoted for a POSIX shell (``traffic``: the
+    dashboard's :class:`core.traffic.TrafficLayout`)."""
+    words = ["vbi", "report", *case_command(case, solver), *traffic_command(traffic), "--title", title]
     if notes:
         words += ["--notes", notes]
     return shlex.join([*words, "--out", out])
@@ -677,13 +682,24 @@ def traffic_of(args, case: Case):
     if scenario is not None:
         return scenario.traffic_crossing(case)
     count, gap, acceleration = (getattr(args, name, None) for name in ("platoon", "gap_m", "acceleration"))
+    meeting = bool(getattr(args, "meeting", None))
     if gap is not None and (count or 1) < 2:
         raise ValueError("--gap-m is the gap between the vehicles of a platoon: give --platoon N (N ≥ 2) too")
-    if count is None and acceleration is None:
+    if count is None and acceleration is None and not meeting:
         return None
     if count is not None and count >= 2 and gap is None:
         raise ValueError(f"--platoon {count} needs --gap-m, the gap from one vehicle's rear axle to the next's front")
-    return platoon(case, count or 1, gap or 0.0, acceleration or 0.0)
+    return platoon(case, count or 1, gap or 0.0, acceleration or 0.0, meeting=meeting)
+
+
+def traffic_command(layout) -> list[str]:
+    """Command-line words for a :class:`core.traffic.TrafficLayout` (none for one vehicle at one speed)."""
+    if layout is None or layout.single:
+        return []
+    words = ["--platoon", str(layout.count)] + (["--gap-m", repr(layout.gap_m)] if layout.count > 1 else [])
+    if layout.deceleration_m_per_s2:
+        words += ["--acceleration", repr(-layout.deceleration_m_per_s2)]
+    return words + (["--meeting"] if layout.meeting else [])
 
 
 def _simulate(args, case: Case) -> Result:

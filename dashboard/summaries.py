@@ -74,16 +74,27 @@ def traffic_lines(result: Result) -> list[str]:
     traffic = result.crossing.traffic
     if traffic is None:
         return []
-    first = traffic.movers[0]
-    movers, vehicles = traffic.movers, traffic.vehicles
-    gaps = [f"{movers[i].front_axle_m - movers[i + 1].front_axle_m - vehicles[i].wheelbase:g}"
-            for i in range(len(movers) - 1)]  # fmt: skip
-    line = (f"Traffic    {len(traffic.vehicles)} vehicle(s) at {first.speed_m_per_s:.3g} m/s"
-            + (f", gaps {', '.join(gaps)} m" if gaps else "")
-            + (f", acceleration {first.acceleration_m_per_s2:g} m/s² ({braking_words(traffic)})"
-               if any(m.acceleration_m_per_s2 for m in movers) else "")
-            + f"; the run lasts {traffic.duration:.3g} s; y_st under all of them where they stand")
-    return [line]
+    return ["Traffic    " + describe_traffic(traffic)
+            + f"; the run lasts {traffic.duration:.3g} s; y_st under all of them where they stand"]
+
+
+def describe_traffic(traffic) -> str:
+    """The traffic in a line: its vehicles by direction, their speeds, gaps and braking."""
+    parts = []
+    for direction, words in (("+x", "from the entry"), ("-x", "from the far end (−x)")):
+        members = [(v, m) for v, m in zip(traffic.vehicles, traffic.movers, strict=True) if m.direction == direction]
+        if not members:
+            continue
+        speeds = sorted({f"{m.speed_m_per_s:.3g}" for _, m in members})
+        gaps = [f"{members[i][1].front_axle_m - members[i + 1][1].front_axle_m - members[i][0].wheelbase:g}"
+                for i in range(len(members) - 1)]  # fmt: skip
+        gap_words = f", gaps {', '.join(gaps)} m" if gaps else ""
+        parts.append(f"{len(members)} {words} at {'/'.join(speeds)} m/s{gap_words}")
+    braking = sorted({m.acceleration_m_per_s2 for m in traffic.movers if m.acceleration_m_per_s2})
+    line = f"{len(traffic.vehicles)} vehicle(s): " + "; ".join(parts)
+    if braking:
+        line += f", acceleration {'/'.join(f'{a:g}' for a in braking)} m/s² ({braking_words(traffic)})"
+    return line
 
 
 def format_summary(result: Result, fatigue: list = ()) -> str:
