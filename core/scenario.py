@@ -153,6 +153,16 @@ class Scenario:
     mode_damping: tuple[float, ...] | None = None
     rayleigh: tuple[float, float] | None = None
 
+    def with_traffic(self, traffic) -> Scenario:
+        """This scenario with ``traffic`` (a :class:`core.traffic.Traffic` of copies of this scenario's vehicle,
+        as :func:`core.traffic.platoon` makes) as its traffic list, which reproduces it."""
+        entries = tuple(TrafficEntry(
+            model=self.vehicle, vehicle_file=self.vehicle_file, mass_kg=self.vehicle_mass_kg,
+            bounce_frequency_hz=self.vehicle_frequency_hz, bounce_damping=self.vehicle_damping,
+            front_axle_m=m.front_axle_m, speed_m_per_s=m.speed_m_per_s, acceleration_m_per_s2=m.acceleration_m_per_s2,
+            direction=m.direction) for m in traffic.movers)  # fmt: skip
+        return self.replace(traffic=entries, duration_s=traffic.duration_s)
+
     def traffic_crossing(self, case):
         """The :class:`core.crossing.Crossing` of this scenario's traffic over ``case``'s bridge and road (None
         without traffic)."""

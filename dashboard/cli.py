@@ -365,7 +365,10 @@ def fill_run_options(args, scenario) -> None:
 
 def scenario_of(case: Case, args) -> dict:
     """The scenario that reproduces this run: the case, and its effects, fatigue, realisations and solver."""
-    base = getattr(args, "scenario_traffic", None) or case.scenario()  # a traffic scenario keeps its traffic
+    base = getattr(args, "scenario_traffic", None)  # a traffic scenario keeps its traffic
+    if base is None:
+        crossing = traffic_of(args, case)
+        base = case.scenario() if crossing is None else case.scenario().with_traffic(crossing.traffic)
     scenario = base.replace(effects=tuple(args.effect), fatigue=tuple(getattr(args, "fatigue", ())),
                                        realisations=getattr(args, "realisations", 1) or 1, method=args.method,
                                        tol=args.tol)  # fmt: skip

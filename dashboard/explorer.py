@@ -27,6 +27,7 @@ from panel.io.state import set_curdoc
 from core import Case
 from core.parameters import PARAMETERS
 from core.roughness import ROUGHNESS
+from core.traffic import TrafficLayout
 from core.vehicles import modes as vehicle_modes
 from dashboard.cli import report_command
 
@@ -46,6 +47,7 @@ from .inputs import (
     PUBLISHED_VEHICLES,
     SOLVER,
     TOLERANCES,
+    TRAFFIC,
     URL_PARAMETERS,
     VEHICLE,
     VEHICLE_CHOICES,
@@ -59,8 +61,8 @@ from .inputs import (
 from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache, lane_for
 from .layout import Layout
 from .presets import BRIDGES, CASES, NOTES, STUDIES
-from .schematic import vehicle_svg, vehicle_table
-from .study import FamilyStudy, MapStudy, RoughnessStudy
+from .schematic import traffic_svg, traffic_table, vehicle_svg, vehicle_table
+from .study import FamilyStudy, MapStudy, PlatoonStudy, RoughnessStudy
 from .text import HINT_CSS, NOTICE_CSS, escape, notice, shorten
 from .uploads import Uploads
 from .verdict import verdict
@@ -120,6 +122,13 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     approach = param.Number(default=0.0, bounds=(0.0, 1000.0), label="Rough approach before the entry (m)")
     realisations = param.Integer(default=20, bounds=(2, 500), label="Realisations (Monte Carlo)")
 
+    platoon = param.Integer(default=1, bounds=(1, 6), label="Traffic: vehicles in a platoon (1–6)")
+    gap_m = param.Number(default=10.0, bounds=(0.0, 200.0), step=1.0,
+                         label="Gap in the platoon (m, one's rear axle to the next one's front)")  # fmt: skip
+    braking = param.Number(default=0.0, bounds=(0.0, 10.0), step=0.5,
+                           label="Braking deceleration from the entry (m/s², 0 = none)")  # fmt: skip
+    meeting = param.Boolean(default=False, label="A second vehicle meets it from the far end")
+
     present = param.Boolean(default=False, label="Presentation mode (projector: large type, the key plots on one "
                             "screen)")
     report_title = param.String(default="VBI Explorer report", label="Report title")
@@ -147,6 +156,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._decks = LatestSolve(self._pool, cache, self.dispatch, self._deliver_deck, lambda busy: None,
                                   task=tasks.deck, lane=lambda result: lane_for(result.case, result.method))
         self._requested = None  # the key of the newest solve asked for
+        self.result_traffic = None  # the TrafficLayout of the result shown (None: its one vehicle)
         self._fallen_back = False
         self._link_note = ""
         self._requested_at = 0.0
@@ -194,7 +204,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                                               sizing_mode="stretch_width")  # fmt: skip
         self._own_vehicle.on_click(lambda event: self.use_own_vehicle())
         self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
-        self._roughness_study = RoughnessStudy(self)
+        self._roughness_study, self._platoon_study = RoughnessStudy(self), PlatoonStudy(self)
         self._link_note = self.apply_query(links.query_of(location.search), links.dropped_keys(location.search)) \
             if location is not None else ""  # fmt: skip
         self.status = self._link_note
@@ -233,7 +243,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def _session_destroyed(self, context) -> None:
         """Release what this session holds: nothing waits for it any more."""
         self._solver.closed = self._decks.closed = True
-        for study in (self._family_study, self._map_study, self._roughness_study):
+        for study in (self._family_study, self._map_study, self._roughness_study, self._platoon_study):
             study.cancel()
         release_memory()
 
@@ -257,6 +267,11 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             bump=self.bump, modes=self.modes, span=self.span, mass_per_length=1000 * self.mass_per_length,
             omega_1=2 * math.pi * self.bridge_frequency, **self._model(),
         )  # fmt: skip
+
+    def traffic(self) -> TrafficLayout | None:
+        """The traffic on screen around the case's vehicle, or None for the case's one vehicle at one speed."""
+        layout = TrafficLayout(self.platoon, self.gap_m, self.braking, self.meeting)
+        return None if layout.single else layout
 
     def _spans(self) -> tuple[float, ...]:
         """The continuous spans' proportions, or one span."""
@@ -407,7 +422,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                 self._physical_problem.object = notice(f"Not applied: {reason}.", "danger")
                 raise ValueError(reason)
 
-    @param.depends("method", "tol", watch=True)
+    @param.depends("method", "tol", *TRAFFIC, watch=True)
     def _solver_changed(self):
         if not self._syncing:
             self._link_note = ""
@@ -447,9 +462,9 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         except ValueError as error:
             self._refuse(str(error))
             return
-        self._requested = (case, self.method, self.tol)
+        self._requested = (case, self.method, self.tol, self.traffic())
         self._requested_at = time.perf_counter()
-        self._solver.request(case, self.method, self.tol)
+        self._solver.request(*self._requested)
 
     def _refuse(self, reason: str) -> None:
         """Say why the inputs on screen were not solved; the first time, fall back to the defaults."""
@@ -466,7 +481,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         """A link whose case as a whole cannot be solved: solve the defaults instead, and say so."""
         self._fallen_back = True
         with self._synchronising():
-            self.param.update({name: self.param[name].default for name in NONDIMENSIONAL + BRIDGE + MODEL + SOLVER})
+            self.param.update({name: self.param[name].default
+                               for name in NONDIMENSIONAL + BRIDGE + MODEL + TRAFFIC + SOLVER})  # fmt: skip
         keys = self._link_note.removeprefix("Ignored from the link: ").removesuffix(".")
         whole = f"the case as a whole, which could not be solved ({shorten(reason.rstrip('.'), 160)})"
         self._link_note = "Ignored from the link: " + ", ".join(filter(None, [keys, whole])) + "."
@@ -493,6 +509,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             if self.result is not None:  # the page's first solve pays for starting the workers: not typical
                 self._solve_seconds = time.perf_counter() - self._requested_at
             self.status = self._link_note  # until the visitor changes an input, the link's refusals stay said
+        self.result_traffic = key[3]
         self.result = result
 
     def drags_live(self) -> bool:
@@ -552,7 +569,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         studies = self._study_specs()
         if any(kind == "distribution" for _, kind, _, _ in studies):
             solver["realisations"] = len(self._roughness_study.outcome)
-        command = report_command(self.result.case, solver, self.report_title, self.report_notes, "vbi-report.html")
+        command = report_command(self.result.case, solver, self.report_title, self.report_notes, "vbi-report.html",
+                                 self.result_traffic)  # fmt: skip
         return {"title": self.report_title, "notes": self.report_notes, "command": command, "studies": studies}
 
     def report_html(self) -> str:
@@ -571,6 +589,13 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                           {"x": family.x, "family_name": family.family, "measure": family.measure}))  # fmt: skip
         if interaction.outcome is not None:
             specs.append(("Interaction map (run in the dashboard)", "map", interaction.outcome, {}))
+        platoon = self._platoon_study
+        if platoon.outcome is not None and len(platoon.outcome):
+            column, label = platoon.column()
+            marks, _ = platoon.resonances()
+            specs.append((f"Platoon study: {platoon.count} vehicles at {len(platoon.outcome)} gaps (run in the "
+                          "dashboard)", "platoon", platoon.outcome,
+                          {"column": column, "label": label, "resonances": marks}))  # fmt: skip
         study = self._roughness_study.outcome
         if study is not None and len(study) and study.case == self.result.case.replace(seed=study.case.seed):
             specs.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
@@ -706,9 +731,13 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         bridge = f'<p class="vbi-hint">Solved: {escape(self.result.crossing.bridge.name)}.</p>'
         if bridge != self._bridge_text.object:
             self._bridge_text.object = bridge
-        vehicle = self.result.crossing.vehicle
-        drawing = vehicle_svg(vehicle)
-        text = vehicle_table(vehicle, vehicle_modes(vehicle), self.result.wheel_loads())
+        vehicle, traffic = self.result.crossing.vehicle, self.result.crossing.traffic
+        if traffic is None:
+            drawing = vehicle_svg(vehicle)
+            text = vehicle_table(vehicle, vehicle_modes(vehicle), self.result.wheel_loads())
+        else:
+            drawing = traffic_svg(traffic)
+            text = traffic_table(traffic, self.result.wheel_loads())
         if drawing != self._vehicle_drawing.object:
             self._vehicle_drawing.object = drawing
         if text != self._vehicle_text.object:

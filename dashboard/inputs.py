@@ -15,9 +15,10 @@ BRIDGE = ("span", "mass_per_length", "bridge_frequency")
 VEHICLE = ("vehicle_mass", "vehicle_frequency", "speed", "step_height")
 SOLVER = ("modes", "method", "tol")
 MODEL = ("vehicle_model", "bridge_kind", "span_lengths", "roughness", "seed", "tyre_patch", "approach")
+TRAFFIC = ("platoon", "gap_m", "braking", "meeting")
 # What a shared link carries, in the order it is applied: the model and bridge, then the case.
-URL_PARAMETERS = MODEL + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present", "show_effects",
-                                                              "effect_kind", "effect_x")
+URL_PARAMETERS = MODEL + TRAFFIC + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",
+                                                                        "show_effects", "effect_kind", "effect_x")
 BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", "Modes from a file": "file"}
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),
                    "vehicle_mass": (0.5, 5000.0), "vehicle_frequency": (0.05, 50.0), "speed": (0.5, 2000.0),

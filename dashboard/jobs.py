@@ -149,9 +149,11 @@ class InlinePool:
         pass
 
 
-def lane_for(case, method: str) -> str:
-    """The fast lane for cases estimated small, the heavy one otherwise (raises ValueError over the budget)."""
-    estimate = budget.check(budget.cost(case.crossing(), method))
+def lane_for(case, method: str, traffic=None) -> str:
+    """The fast lane for cases estimated small, the heavy one otherwise (raises ValueError over the budget);
+    ``traffic`` a :class:`core.traffic.TrafficLayout` on the case's bridge."""
+    crossing = case.crossing() if traffic is None else traffic.crossing(case)
+    estimate = budget.check(budget.cost(crossing, method))
     return FAST if estimate.bytes <= FAST_LANE_BYTES else HEAVY
 
 
@@ -170,7 +172,8 @@ class LatestSolve:
                  task: Callable = tasks.solve, lane: Callable | None = None):  # fmt: skip
         self._pool, self._cache, self._dispatch = pool, cache, dispatch
         self._task = task
-        self._lane = lane if lane is not None else (lambda case, method, tol: lane_for(case, method))
+        self._lane = lane if lane is not None else (lambda case, method, tol, traffic=None:
+                                                    lane_for(case, method, traffic))  # fmt: skip
         self._deliver, self._busy = deliver, busy
         self._waiting = None  # (sequence, key) of the newest request not yet started
         self._running = False

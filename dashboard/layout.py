@@ -6,7 +6,7 @@ import panel as pn
 
 from core import __version__
 
-from .inputs import BRIDGE, MODEL, NONDIMENSIONAL, READOUTS, SOLVER, VEHICLE
+from .inputs import BRIDGE, MODEL, NONDIMENSIONAL, READOUTS, SOLVER, TRAFFIC, VEHICLE
 from .text import HINT_CSS, PRESENT_CSS
 from .theme import Fast
 from .widgets import CaseSlider
@@ -52,6 +52,11 @@ class Layout:
             pn.Param(self.param, parameters=list(MODEL), show_name=False,
                      widgets={"seed": pn.widgets.IntInput, "approach": pn.widgets.FloatInput,
                               "tyre_patch": pn.widgets.FloatInput}),
+            pn.pane.Markdown("**Traffic** (the vehicle above, repeated; a rough road takes one vehicle from the "
+                             "entry only)", styles={"font-size": "0.85em"}),
+            pn.Param(self.param, parameters=list(TRAFFIC), show_name=False,
+                     widgets={"platoon": pn.widgets.IntInput, "gap_m": pn.widgets.FloatInput,
+                              "braking": pn.widgets.FloatInput}),
             self._model_refusal,
             self._bridge_text,
             self._own_vehicle,
@@ -129,6 +134,7 @@ class Layout:
             ("Parametric study", family),
             ("Interaction map", interaction),
             ("Rough road: realisations", self._roughness_study),
+            ("Platoon", self._platoon_study),
             dynamic=True,
             sizing_mode="stretch_width",
         )

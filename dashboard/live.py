@@ -37,10 +37,20 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
     axles = len(static)
     every = axle == 0 and axles > 1
     index = min(max(axle, 1), axles) - 1
+    owners = wheel_owners(result)
+    vehicles = owners[-1][0]
     title = "Wheel load" if axles == 1 else f"Load on axle {index + 1} of {axles} (1 leads)"
+    if vehicles > 1:
+        title = f"Load on wheel {index + 1} of {axles}: vehicle {owners[index][0]}, axle {owners[index][1]}"
     if every:
         title = f"Loads on all {axles} axles: coupled solid, rigid road dashed"
+        if vehicles > 1:
+            title = f"Loads on all {axles} axles of {vehicles} vehicles, a colour each: coupled solid, rigid dashed"
+    colors = ([AXLE_COLORS[(number - 1) % len(AXLE_COLORS)] for number, _ in owners] if vehicles > 1
+              else [AXLE_COLORS[i % len(AXLE_COLORS)] for i in range(axles)])  # fmt: skip
     return {
+        "axle_labels": [f"vehicle {number}, axle {own}" for number, own in owners],
+        "axle_colors": colors,
         "x_axis": x_axis,
         "t": result.t,
         "x_over_l": result.x / result.crossing.bridge.span,
@@ -60,6 +70,15 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
         "tol": result.tol,
         "method": result.method,
     }
+
+
+def wheel_owners(result) -> list[tuple[int, int]]:
+    """Each wheel's (vehicle, axle), both from 1: through the traffic, vehicle by vehicle, front axle first."""
+    traffic = result.crossing.traffic
+    if traffic is None:
+        return [(1, axle) for axle in range(1, result.crossing.vehicle.wheels + 1)]
+    return [(number, axle) for number, vehicle in enumerate(traffic.vehicles, start=1)
+            for axle in range(1, vehicle.wheels + 1)]  # fmt: skip
 
 
 def _figure(title: str, y_label: str, height: int, **options):
@@ -154,7 +173,8 @@ class CasePlots:
         coupled = plot.line("x", "coupled", source=source, color=COLORS["coupled"], line_width=2.5)
         axles = self.sources["axles"]
         plot.multi_line("xs", "initial", source=axles, color="color", line_width=1.5, line_dash="dashed")
-        plot.multi_line("xs", "coupled", source=axles, color="color", line_width=2.5)
+        every = plot.multi_line("xs", "coupled", source=axles, color="color", line_width=2.5)
+        plot.add_tools(HoverTool(renderers=[every], tooltips=[("", "@axle")]))  # which vehicle's axle a line is
         _legend(plot, [("initial (rigid road)", initial), ("coupled", coupled)])
         plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@coupled{0.000}"),
                                                                 ("initial", "@initial{0.000}")]))  # fmt: skip
@@ -183,8 +203,8 @@ class CasePlots:
             self.sources["loads"].data = {"x": [], "initial": [], "coupled": []}
             count = len(data["loads_coupled"])
             self.sources["axles"].data = {"xs": [x] * count, "initial": list(data["loads_initial"]),
-                                          "coupled": list(data["loads_coupled"]), "color": AXLE_COLORS[:count],
-                                          "axle": list(range(1, count + 1))}  # fmt: skip
+                                          "coupled": list(data["loads_coupled"]), "color": data["axle_colors"],
+                                          "axle": data["axle_labels"]}  # fmt: skip
         else:
             self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
             self.sources["axles"].data = {"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}

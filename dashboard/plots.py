@@ -81,8 +81,25 @@ def distribution(study) -> hv.Overlay:
     ).opts(hv.opts.Overlay(responsive=True, height=260, title=f"σ_ε over {len(sigma)} realisations"))
 
 
+def platoon(table, column: str, label: str, resonances=()):
+    """The platoon study: ``column`` of ``table`` (σ_ε, in percent, or an effect's DAF) against the gap, with
+    the gaps in ``resonances`` marked (dotted) and, for σ_ε, the 5 % line."""
+    gaps, values = table["gap_m"], table[column] * (100 if column == "std_error" else 1)
+    x_dim = hv.Dimension("gap_m", label="gap from one vehicle's rear axle to the next one's front axle (m)")
+    y_dim = hv.Dimension("value", label=label)
+    layers = [hv.Curve((gaps, values), x_dim, y_dim).opts(line_width=3, color=COLORS["coupled"], tools=["hover"]),
+              hv.Scatter((gaps, values), x_dim, y_dim).opts(size=5, color=COLORS["coupled"])]  # fmt: skip
+    layers += [hv.VLine(gap).opts(color="#1e7d32", line_dash="dotted", line_width=2) for gap in resonances]
+    if column == "std_error":
+        layers.append(hv.HLine(100 * THRESHOLD).opts(color="black", line_dash="dashed"))
+    return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=380, title=f"{label} against the gap",
+                                                   framewise=True, xlabel=x_dim.label, ylabel=label))  # fmt: skip
+
+
 def study_element(kind: str, outcome, options: dict):
-    """The element of a study for a report: "family", "map" or "distribution"."""
+    """The element of a study for a report: "family", "map", "distribution" or "platoon"."""
+    if kind == "platoon":
+        return platoon(outcome, options["column"], options["label"], options.get("resonances", ()))
     if kind == "family":
         return family(outcome, options["x"], options["family_name"], options.get("measure", "std_error"))
     if kind == "map":

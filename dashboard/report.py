@@ -27,6 +27,8 @@ from core.files import write_atomically
 
 from . import live, plots
 from .effects_view import envelope_figures, monte_carlo_table, requested_table, table
+from .schematic import traffic_svg, traffic_table
+from .summaries import describe_traffic
 from .text import bold_to_html, scaling_words
 from .verdict import verdict
 
@@ -211,8 +213,15 @@ def render_report(
                   f"<th>frequency (Hz)</th><th>damping ratio</th></tr></thead><tbody>{mode_rows}</tbody></table>")
     point = result.crossing.response_point
     where = f"x = {point:.4g} m" + (" (midspan)" if abs(point - bridge.span / 2) < 1e-9 * bridge.span else "")
-    scenario = case.scenario().replace(effects=tuple(history.effect.label for history in result.effects),
-                                       method=result.method, tol=result.tol)  # fmt: skip
+    traffic = result.crossing.traffic
+    scenario = case.scenario() if traffic is None else case.scenario().with_traffic(traffic)
+    scenario = scenario.replace(effects=tuple(history.effect.label for history in result.effects),
+                                method=result.method, tol=result.tol)  # fmt: skip
+    traffic_html = "" if traffic is None else (
+        f"<h2>Traffic</h2>\n<p>{html.escape(describe_traffic(traffic))}; the run lasts {traffic.duration:.3g} s. "
+        "Wheels are numbered through the traffic, vehicle by vehicle, front axle first; y_st is the largest static "
+        "deflection under all of them where they stand.</p>\n" + traffic_svg(traffic, width=640, height=150)
+        + traffic_table(traffic, result.wheel_loads()))  # fmt: skip
     verdict_html = bold_to_html(verdict_markdown)
     sigma, biggest = 100 * result.std_error, 100 * result.max_error
     notes_html = f'<section class="notes">{html.escape(notes)}</section>' if notes else ""
@@ -250,6 +259,7 @@ def render_report(
 <table><caption>Non-dimensional</caption>{_rows(nondimensional_rows)}</table>
 <table><caption>Physical (SI)</caption>{_rows(physical_rows)}</table>
 {modes_html}
+{traffic_html}
 <h2>Deflection at the response point, {html.escape(where)}</h2>
 <p>Drawn downward, as in the paper: under constant moving forces, under the initial wheel loads (the vehicle
 on a rigid road) and with the coupled vehicle.</p>

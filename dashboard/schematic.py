@@ -52,3 +52,61 @@ def vehicle_table(vehicle, modes, peaks=None) -> str:
             f"Modes on rigid ground: {listed}.</p>"
             '<table class="vbi-axles"><thead><tr><th>axle</th><th>position (m)</th><th>static load (kN)</th>'
             f"{peak_header}</tr></thead><tbody>{rows}</tbody></table>")  # fmt: skip
+
+
+VEHICLE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
+
+
+def traffic_svg(traffic, width: int = 340, height: int = 120) -> str:
+    """The bridge with every vehicle where it stands at t = 0, a colour each (the wheel-load plot's), with
+    its direction, speed and braking."""
+    span = traffic.span
+    at_start = traffic.positions(np.array([0.0]))[:, 0]
+    low, high = min(float(at_start.min()), 0.0) - 3.0, max(float(at_start.max()), span) + 3.0
+    scale = (width - 20) / (high - low)
+
+    def screen(x):
+        return 10 + (x - low) * scale
+
+    deck_y = height - 30
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" role="img" '
+             f'aria-label="traffic of {len(traffic.vehicles)} vehicles at t = 0">',
+             f'<line x1="{screen(low):.1f}" y1="{deck_y}" x2="{screen(high):.1f}" y2="{deck_y}" stroke="#999"/>',
+             f'<line x1="{screen(0):.1f}" y1="{deck_y}" x2="{screen(span):.1f}" y2="{deck_y}" stroke="#1f4e79" '
+             'stroke-width="5"/>']  # fmt: skip
+    for x in (0.0, span):
+        parts.append(f'<polygon points="{screen(x):.1f},{deck_y + 3} {screen(x) - 6:.1f},{deck_y + 13} '
+                     f'{screen(x) + 6:.1f},{deck_y + 13}" fill="#333"/>')  # fmt: skip
+    start = 0
+    for number, (vehicle, mover) in enumerate(zip(traffic.vehicles, traffic.movers, strict=True), start=1):
+        wheels = screen(at_start[start : start + vehicle.wheels])
+        start += vehicle.wheels
+        color = VEHICLE_COLORS[(number - 1) % len(VEHICLE_COLORS)]
+        row = 0 if mover.direction == "+x" else 1  # meeting traffic drawn a little higher, as in the other lane
+        top = deck_y - 30 - 26 * row
+        left, right = float(wheels.min()) - 4, float(wheels.max()) + 4
+        parts.append(f'<rect x="{left:.1f}" y="{top}" width="{right - left:.1f}" height="14" rx="3" fill="{color}"/>')
+        for x in wheels:
+            parts.append(f'<circle cx="{x:.1f}" cy="{top + 19}" r="4" fill="#333"/>')
+        arrow = "→" if mover.direction == "+x" else "←"
+        braking = f", {mover.acceleration_m_per_s2:+g} m/s²" if mover.acceleration_m_per_s2 else ""
+        parts.append(f'<text x="{(left + right) / 2:.1f}" y="{top - 3}" font-size="10" text-anchor="middle">'
+                     f"{number} {arrow} {mover.speed_m_per_s * 3.6:.0f} km/h{braking}</text>")  # fmt: skip
+    parts.append(f'<text x="{screen(span / 2):.1f}" y="{height - 4}" font-size="10" text-anchor="middle">'
+                 f"the bridge, {span:g} m, at t = 0</text></svg>")  # fmt: skip
+    return "".join(parts)
+
+
+def traffic_table(traffic, peaks) -> str:
+    """HTML: every wheel of the traffic, by vehicle, with its static and peak coupled loads
+    (:meth:`core.results.Result.wheel_loads`)."""
+    rows = "".join(
+        f"<tr><td>{peak['vehicle']}</td><td>{peak['axle']}</td><td>{peak['static_kN']:.1f}</td>"
+        f"<td>{peak['peak_coupled_kN']:.1f} (×{peak['ratio_coupled']:.3f})</td></tr>"
+        for peak in peaks
+    )
+    names = "; ".join(f"{number}: {html.escape(vehicle.name)}" for number, vehicle in
+                      enumerate(traffic.vehicles, start=1))  # fmt: skip
+    return (f"<p><b>{len(traffic.vehicles)} vehicles</b> ({names}); the run lasts {traffic.duration:.3g} s.</p>"
+            '<table class="vbi-axles"><thead><tr><th>vehicle</th><th>axle</th><th>static load (kN)</th>'
+            f"<th>peak coupled load (kN)</th></tr></thead><tbody>{rows}</tbody></table>")  # fmt: skip

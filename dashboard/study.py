@@ -17,6 +17,7 @@ import numpy as np
 import panel as pn
 import param
 
+from core.effects import parse_effects
 from core.montecarlo import monte_carlo
 from core.parameters import NONDIMENSIONAL
 from core.roughness import CLASSES
@@ -55,6 +56,10 @@ class _Study(pn.viewable.Viewer):
     def _values(self) -> dict[str, np.ndarray]:
         raise NotImplementedError
 
+    def _size(self, values, base) -> int:
+        """The study's cases, every value checked (raises ValueError)."""
+        return len(StudyGrid.of(base, values))
+
     def _solve(self, values, base, progress, cancelled, engine: dict):
         """Solve the study; ``engine`` holds the keyword arguments of :func:`core.sweep.sweep` that say where."""
         raise NotImplementedError
@@ -77,7 +82,7 @@ class _Study(pn.viewable.Viewer):
         try:
             values = self._values()
             base = self._explorer.case()
-            total = len(StudyGrid.of(base, values))  # every value is checked before anything is solved
+            total = self._size(values, base)  # every value is checked before anything is solved
         except ValueError as error:
             self.message = f"Not run: {error}"
             return
@@ -284,3 +289,75 @@ class RoughnessStudy(_Study):
         controls = pn.Param(self._explorer.param, parameters=["realisations"], show_name=False,
                             widgets={"realisations": pn.widgets.IntInput})  # fmt: skip
         return pn.Column(controls, self._controls(), self.plot, sizing_mode="stretch_width")
+
+
+class PlatoonStudy(_Study):
+    """σ_ε or the DAF of the chosen effect against the gap of a platoon of the vehicle on screen (core.traffic),
+    with the gaps at which one vehicle follows the next by a whole number of bridge periods marked."""
+
+    count = param.Integer(default=3, bounds=(2, 6), label="Vehicles in the platoon")
+    gaps = param.String(default="0:60:31", label="Gaps (m; list or START:STOP:COUNT)")
+    measure = param.Selector(default="std_error", objects={"spread of the error σ_ε": "std_error",
+                                                            "DAF of the chosen effect": "daf"}, label="Plot")
+    run_label = "Run the platoon study"
+
+    def _values(self):
+        return {"gap_m": parse_values("gap_m", self.gaps)}
+
+    def _effect(self) -> str:
+        explorer = self._explorer
+        return parse_effects([f"{explorer.effect_kind}@{explorer.effect_x!r}"])[0].label
+
+    def _size(self, values, base) -> int:
+        from core.traffic import MAX_GAPS, platoon
+
+        gaps = values["gap_m"]
+        if not 1 <= len(gaps) <= MAX_GAPS:
+            raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
+        for gap in (gaps.min(), gaps.max()):
+            platoon(base, self.count, float(gap))
+        self._effect()
+        return len(gaps)
+
+    def _solve(self, values, base, progress, cancelled, engine):
+        from core.traffic import platoon_study
+
+        executor = engine["client"].get_executor(pure=False) if "client" in engine else engine["executor"]
+        self._labels = (self._effect(), float(base.crossing().speed), float(base.crossing().bridge.frequencies[0]),
+                        float(base.crossing().vehicle.wheelbase))  # fmt: skip
+        return platoon_study(base, self.count, values["gap_m"], effects=[self._effect()], progress=progress,
+                             cancelled=cancelled, executor=executor)  # fmt: skip
+
+    def resonances(self) -> tuple[list[float], float]:
+        """The gaps at which the spacing (a vehicle's wheelbase plus the gap) is k·V/f₁, within the study's
+        gaps, and V/f₁ (m): the distance the traffic travels in one period of the bridge's first mode."""
+        effect, speed, omega, wheelbase = self._labels
+        period_distance = speed * 2 * np.pi / omega
+        gaps = self.outcome["gap_m"]
+        marks = [k * period_distance - wheelbase for k in range(1, 200)]
+        return [gap for gap in marks if gaps.min() <= gap <= gaps.max()], period_distance
+
+    def column(self) -> tuple[str, str]:
+        effect = self._labels[0]
+        if self.measure == "std_error":
+            return "std_error", "spread of the error σ_ε (%)"
+        return f"{effect}_daf", f"DAF of the {effect.replace('@', ' at x = ')} m"
+
+    @param.depends("outcome", "measure")
+    def plot(self):
+        table = self.outcome
+        if table is None or not len(table):
+            return pn.pane.Markdown("Choose the platoon and its gaps and press **Run the platoon study**: each gap "
+                                    "is the platoon's own run of the vehicle on screen, at its speed. The effect "
+                                    "is the one chosen under the design effects (kind and section).")  # fmt: skip
+        column, label = self.column()
+        marks, period_distance = self.resonances()
+        text = (f"Dotted: where one vehicle follows the next by a whole number of V/f₁ = {period_distance:.1f} m, "
+                "the distance the traffic travels in one period of the bridge's first mode (the spacing is a "
+                "vehicle's length between its axles plus the gap): each arrives in step with the vibration the "
+                "one before left.")  # fmt: skip
+        return pn.Column(pn.pane.HoloViews(plots.platoon(table, column, label, marks), sizing_mode="stretch_width"),
+                         pn.pane.Markdown(text, styles={"font-size": "0.85em"}), sizing_mode="stretch_width")
+
+    def __panel__(self):
+        return pn.Column(self._controls("count", "gaps", "measure"), self.plot, sizing_mode="stretch_width")

@@ -56,9 +56,11 @@ def guarded(function, *args, **kwargs) -> Outcome:
     return Outcome("ok", payload, size=len(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)))
 
 
-def solve(case, method: str, tol: float) -> Outcome:
-    """One case, as :func:`core.simulate`."""
-    return guarded(simulate, case, method=method, tol=tol)
+def solve(case, method: str, tol: float, traffic=None) -> Outcome:
+    """One case, as :func:`core.simulate`; with ``traffic`` (a :class:`core.traffic.TrafficLayout`), its traffic."""
+    if traffic is None:
+        return guarded(simulate, case, method=method, tol=tol)
+    return guarded(lambda: simulate(case, method=method, tol=tol, traffic=traffic.crossing(case)))
 
 
 def read_upload(kind: str, data: bytes, name: str) -> Outcome:
