@@ -89,6 +89,8 @@ def _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, sta
         g_imag[first:hi] = 0.0
         for i in range(wheels):
             weight_real, weight_imag = right[s, i].real, right[s, i].imag
+            if weight_real == 0.0 and weight_imag == 0.0:  # another vehicle's wheel, in traffic (block-diagonal)
+                continue
             for k in range(first, hi):
                 g_real[k] += weight_real * deflection[i, k]
                 g_imag[k] += weight_imag * deflection[i, k]
@@ -96,6 +98,8 @@ def _vehicle_departure(deflection, rate, vehicle, left, right, feed, lo, hi, sta
                                z_imag, mark)  # fmt: skip
         for o in range(wheels):
             weight_real, weight_imag = left[o, s].real, left[o, s].imag
+            if weight_real == 0.0 and weight_imag == 0.0:
+                continue
             for k in range(lo, hi):
                 out[o, k] += weight_real * z_real[k] - weight_imag * z_imag[k]
     for o in range(wheels):

@@ -173,6 +173,7 @@ class Traffic:
             axle_offsets=offsets,
             static_loads=np.concatenate([v.static_loads for v in parts]),
             name=" + ".join(v.name for v in parts),
+            blocks=parts,
         )
 
     def _along(self, t: np.ndarray, rate: bool) -> np.ndarray:

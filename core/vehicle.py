@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from scipy import linalg
 
 from . import compiled
 from .batch import Memo, stack
@@ -48,6 +49,10 @@ class LumpedVehicle:
         The generalized forces on ``q`` per m/s² of forward acceleration (N·s², N·m·s² per m): the pitch
         moments of the bodies' longitudinal inertia about the road (:func:`core.vehicles.assemble`). None when
         the bodies' heights are not known: braking is then kinematics only.
+    blocks : tuple of LumpedVehicle
+        When this model stacks vehicles block-diagonally (:meth:`core.traffic.Traffic.vehicle`), those
+        vehicles: its road model is theirs side by side, exactly block-diagonal (copies of one vehicle share
+        their poles, which one eigen-decomposition of the whole would mix).
     """
 
     mass: np.ndarray
@@ -60,6 +65,7 @@ class LumpedVehicle:
     static_loads: np.ndarray
     name: str = "lumped vehicle"
     braking: np.ndarray | None = None
+    blocks: tuple = ()  # the vehicles stacked block-diagonally into this one (traffic), each its own model
 
     def __post_init__(self):
         for field in ("mass", "damping", "stiffness", "contact"):
@@ -193,6 +199,8 @@ class LumpedVehicle:
     def road_model(self) -> dict[str, np.ndarray]:
         """The loads' state-space model in modal form (see :class:`RoadLoads`), which depends on the vehicle
         alone: kept, since a vehicle is solved many times (a study's cases share it)."""
+        if self.blocks:
+            return _side_by_side([block.road_model for block in self.blocks], self.static_loads)
         m_inv = np.linalg.inv(self.mass)
         kt, ct, a = np.diag(self.tyre_stiffness), np.diag(self.tyre_damping), self.contact
         stiffness, damping = self.total_stiffness(), self.total_damping()
@@ -227,6 +235,16 @@ class LumpedVehicle:
     def load_model(self, dt: float) -> RoadLoads:
         """The wheel loads' response to surface elevations sampled every ``dt`` s."""
         return RoadLoads([self], np.array([dt]), batched=False)
+
+
+def _side_by_side(models: list[dict], static_loads: np.ndarray) -> dict[str, np.ndarray]:
+    """Road models of vehicles (each :attr:`LumpedVehicle.road_model`) as one block-diagonal model."""
+    joined = {"static_loads": static_loads}
+    for name in ("poles", "filtered_poles"):
+        joined[name] = np.concatenate([model[name] for model in models])
+    for name in ("left", "right", "filtered_left", "filtered_right", "feedthrough", "rate_feedthrough"):
+        joined[name] = linalg.block_diag(*(model[name] for model in models))
+    return joined
 
 
 def _stacked_models(vehicles) -> dict[str, np.ndarray]:
