@@ -60,7 +60,11 @@ class Mover:
     def __post_init__(self):
         check_number("front_axle_m", self.front_axle_m, -10_000.0, 0.0)
         check_number("speed_m_per_s", self.speed_m_per_s, 0.0, 150.0)
-        check_number("acceleration_m_per_s2", self.acceleration_m_per_s2, -MAX_DECELERATION, MAX_DECELERATION)
+        check_number("acceleration_m_per_s2", self.acceleration_m_per_s2)  # a finite number
+        if not abs(self.acceleration_m_per_s2) <= MAX_DECELERATION:
+            raise ValueError(f"acceleration_m_per_s2 = {self.acceleration_m_per_s2:g} is out of range; expected "
+                             f"-{MAX_DECELERATION:g} to {MAX_DECELERATION:g} m/s²: tyres on dry asphalt deliver "
+                             "about 1 g (μ ≈ 1), no more")  # fmt: skip
         check_choice("direction", self.direction, DIRECTIONS)
         if self.speed_m_per_s == 0 and self.acceleration_m_per_s2 <= 0:
             raise ValueError("a vehicle with speed_m_per_s = 0 needs a positive acceleration_m_per_s2 to move")
@@ -289,7 +293,9 @@ class TrafficLayout:
     def __post_init__(self):
         check_integer("platoon", self.count, 1, 6)
         check_number("gap_m", self.gap_m, 0, MAX_GAP)
-        check_number("deceleration_m_per_s2", self.deceleration_m_per_s2, 0, MAX_DECELERATION)
+        if not 0 <= self.deceleration_m_per_s2 <= MAX_DECELERATION:
+            raise ValueError(f"deceleration_m_per_s2 = {self.deceleration_m_per_s2:g} is out of range; expected 0 to "
+                             f"{MAX_DECELERATION:g} m/s²: tyres on dry asphalt deliver about 1 g, no more")  # fmt: skip
 
     @property
     def single(self) -> bool:

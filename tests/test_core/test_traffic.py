@@ -105,7 +105,7 @@ def test_a_braking_truck_stops_where_the_kinematics_say_and_stays():
 @pytest.mark.parametrize("movers, words", [
     (lambda: (Mover(0.0, 20.0), Mover(-3.0, 20.0)), "overlap at t = 0"),
     (lambda: (Mover(0.0, 0.0, 0.0),), "needs a positive acceleration"),
-    (lambda: (Mover(0.0, 20.0, -12.0),), "acceleration_m_per_s2 = -12 is out of range"),
+    (lambda: (Mover(0.0, 20.0, -12.0),), "acceleration_m_per_s2 = -12 is out of range; expected -10 to 10 m/s²: tyres"),
 ], ids=["overlapping", "no-speed", "too-hard-braking"])  # fmt: skip
 def test_bad_traffic_is_refused_by_name(movers, words):
     with pytest.raises(ValueError, match=words):
