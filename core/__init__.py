@@ -13,7 +13,7 @@ Pure numerics: numpy and scipy only.
 
 from .bridge import ModalBridge
 from .case import Case
-from .crossing import Crossing
+from .crossing import CONTACTS, Crossing
 from .guideline import THRESHOLD, Guideline, guideline
 from .modes_file import ModeTable, read_modes
 from .montecarlo import MonteCarlo, monte_carlo
@@ -27,6 +27,7 @@ from .vehicles import VEHICLES
 __version__ = "0.1.0"
 
 __all__ = [
+    "CONTACTS",
     "Case",
     "Crossing",
     "Guideline",

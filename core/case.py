@@ -44,7 +44,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from .bridge import MAX_MODE_DAMPING, ModalBridge
-from .crossing import Crossing
+from .crossing import CONTACTS, Crossing
 from .modes_file import ModeTable
 from .parameters import NONDIMENSIONAL, PARAMETERS
 from .profile import Smooth, Step, WithExit
@@ -116,6 +116,7 @@ class Case:
     exit_step: float = 0.0
     mode_damping: tuple[float, ...] | None = None
     rayleigh: tuple[float, float] | None = None
+    contact: str = "two-way"
 
     def __post_init__(self):
         table = self.modes_table
@@ -143,6 +144,7 @@ class Case:
         else:
             check_choice("vehicle", self.vehicle, tuple(VEHICLES))
         check_choice("roughness", self.roughness, ROUGHNESS)
+        check_choice("contact", self.contact, CONTACTS)
         spans = tuple(self.spans) if isinstance(self.spans, (tuple, list)) else (self.spans,)
         if not 1 <= len(spans) <= MAX_SPANS:
             raise ValueError(f"spans = {spans!r} must list 1 to {MAX_SPANS} relative span lengths")
@@ -369,6 +371,8 @@ class Case:
     def beyond_paper(self) -> tuple[str, ...]:
         """How this case leaves the paper's problem, in words (empty for the paper's)."""
         notes = []
+        if self.contact != "two-way":
+            notes.append("tyres may leave the road (lift-off contact)")
         if self.vehicle_file is not None:
             notes.append(f"the vehicle is {self.vehicle_file.name} (from {self.vehicle_file.label}), not the paper's "
                          "sprung mass")  # fmt: skip
@@ -433,7 +437,7 @@ class Case:
             roughness=self.roughness, seed=self.seed, tyre_patch_m=self.tyre_patch, approach_m=self.approach,
             measured_profile=self.measured_profile, gravity_m_per_s2=self.gravity,
             response_point_m=self.response_point, exit_step_height_m=self.exit_step,
-            mode_damping=self.mode_damping, rayleigh=self.rayleigh,
+            mode_damping=self.mode_damping, rayleigh=self.rayleigh, contact=self.contact,
         )  # fmt: skip
 
     def with_own_vehicle(self) -> Case:
@@ -491,7 +495,7 @@ class Case:
         bridge = self.bridge()
         point = bridge.response_point if self.response_point is None else self.response_point
         return Crossing(bridge, self.vehicle_model(), self.profile(), self.speed, point,
-                        self.approach_length)  # fmt: skip
+                        self.approach_length, contact=self.contact)  # fmt: skip
 
 
 _FIELDS = tuple(field.name for field in fields(Case))

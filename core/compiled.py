@@ -654,6 +654,178 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
     return out
 
 
+@njit(cache=True)
+def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, out, raw):
+    """Each tyre's load at time ``tau`` in sample interval k: ``raw`` the linear law P_s + k_t δ + c_t δ̇ (the
+    surface held linearly between samples, with the steps met so far in ``offset``), ``out`` it clipped at 0
+    with lift-off."""
+    wheels, dofs = contact.shape
+    share = (tau - t[k]) / (t[k + 1] - t[k])
+    for w in range(wheels):
+        surface = u[w, k] + share * (u[w, k + 1] - u[w, k]) + offset[w]
+        rate = u_rate[w, k] + share * (u_rate[w, k + 1] - u_rate[w, k])
+        lowered, speed = 0.0, 0.0
+        for d in range(dofs):
+            lowered += contact[w, d] * q[d]
+            speed += contact[w, d] * v[d]
+        raw[w] = static[w] + kt[w] * (surface - lowered) + ct[w] * (rate - speed)
+        out[w] = max(raw[w], 0.0) if lift_off else raw[w]
+
+
+@njit(cache=True)
+def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
+                   limits, stick, lift_off, loads, raw, force, acceleration):  # fmt: skip
+    """q̈ = M⁻¹ (Aᵀ (P − P_s) − K q − C q̇ − Σ_j r_j F_j), F_j the friction elements' forces with slips ``z``."""
+    wheels, dofs = contact.shape
+    _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, loads, raw)
+    for d in range(dofs):
+        total = 0.0
+        for w in range(wheels):
+            total += contact[w, d] * (loads[w] - static[w])
+        for e in range(dofs):
+            total -= stiffness[d, e] * q[e] + damping[d, e] * v[e]
+        force[d] = total
+    for j in range(rows.shape[0]):
+        stroke = 0.0
+        for d in range(dofs):
+            stroke += rows[j, d] * q[d]
+        element = min(max(stick[j] * (stroke - z[j]), -limits[j]), limits[j])
+        for d in range(dofs):
+            force[d] -= rows[j, d] * element
+    for d in range(dofs):
+        total = 0.0
+        for e in range(dofs):
+            total += m_inv[d, e] * force[e]
+        acceleration[d] = total
+
+
+@njit(cache=True)
+def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits,
+         stick, lift_off, work):  # fmt: skip
+    """One classical Runge–Kutta step of the vehicle from time a to b (within sample interval k), in place."""
+    dofs = q.shape[0]
+    h = b - a
+    loads, raw, force = work[0], work[1], work[2]
+    q_stage, v_stage = work[3, :dofs], work[4, :dofs]
+    slopes_q, slopes_v = work[5 : 9, :dofs], work[9 : 13, :dofs]
+    weights = (0.0, 0.5, 0.5, 1.0)
+    for stage in range(4):
+        for d in range(dofs):
+            if stage == 0:
+                q_stage[d], v_stage[d] = q[d], v[d]
+            else:
+                q_stage[d] = q[d] + weights[stage] * h * slopes_q[stage - 1, d]
+                v_stage[d] = v[d] + weights[stage] * h * slopes_v[stage - 1, d]
+            slopes_q[stage, d] = v_stage[d]
+        _vehicle_slope(a + weights[stage] * h, k, t, u, u_rate, offset, q_stage, v_stage, z, m_inv, stiffness, damping,
+                       contact, kt, ct, static, rows, limits, stick, lift_off, loads, raw, force,
+                       slopes_v[stage])  # fmt: skip
+    for d in range(dofs):
+        q[d] += h / 6 * (slopes_q[0, d] + 2 * slopes_q[1, d] + 2 * slopes_q[2, d] + slopes_q[3, d])
+        v[d] += h / 6 * (slopes_v[0, d] + 2 * slopes_v[1, d] + 2 * slopes_v[2, d] + slopes_v[3, d])
+
+
+@njit(cache=True)
+def _step(w, rise, tau, k, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct, static, lift_off, loads, raw):
+    """Wheel ``w`` meets a sudden ``rise`` of the road at ``tau``: its spring sees it at once, and its damper's
+    impulse c_t·rise jolts the vehicle, when the tyre is on the road and the impulse pushes (or always, with
+    two-way contact)."""
+    offset[w] += rise
+    _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, loads, raw)
+    if not lift_off or (rise > 0 and raw[w] > 0):
+        dofs = q.shape[0]
+        for d in range(dofs):
+            total = 0.0
+            for e in range(dofs):
+                total += m_inv[d, e] * contact[w, e]
+            v[d] += total * ct[w] * rise
+
+
+@_interruptible
+@njit(cache=True)
+def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits, stick,
+                      event_times, event_wheels, event_rises, substeps, lift_off, max_flights):  # fmt: skip
+    """The vehicle as it is over the surface ``u`` (W, n; continuous, the steps given as events) with rate
+    ``u_rate``: classical Runge–Kutta, ``substeps`` to each sample interval, split at each step (the tyre
+    damper's impulse c_t Δu applied there when the tyre is on the road and it pushes; a dip's would pull);
+    friction elements return-mapped after each substep. Returns the wheel loads (W, n), clipped at 0 with
+    ``lift_off``, and the flights (F, 3): wheel, start and end, each end found between substeps where the
+    unclipped load crosses 0 (linearly); and whether more than ``max_flights`` happened."""
+    wheels, n = u.shape
+    dofs = m_inv.shape[0]
+    q, v, z = np.zeros(dofs), np.zeros(dofs), np.zeros(rows.shape[0])
+    offset = np.zeros(wheels)
+    loads = np.empty((wheels, n))
+    flights = np.empty((max_flights, 3))
+    count, overflow = 0, False
+    airborne = np.zeros(wheels, dtype=np.bool_)
+    previous = np.empty(wheels)
+    work = np.empty((13, max(wheels, dofs)))
+    now_loads, now_raw = np.empty(wheels), np.empty(wheels)
+    event = 0
+    while event < len(event_times) and event_times[event] <= t[0]:  # steps met at the start
+        _step(event_wheels[event], event_rises[event], t[0], 0, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct,
+              static, lift_off, now_loads, now_raw)  # fmt: skip
+        event += 1
+    _tyre_forces(t[0], 0, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, now_loads, now_raw)
+    loads[:, 0] = now_loads
+    for w in range(wheels):
+        previous[w] = now_raw[w]
+        if lift_off and now_raw[w] < 0:
+            airborne[w] = True
+            if count < max_flights:
+                flights[count, 0], flights[count, 1], flights[count, 2] = w, t[0], np.inf
+                count += 1
+    for k in range(n - 1):
+        h = (t[k + 1] - t[k]) / substeps
+        for sub in range(substeps):
+            start = a = t[k] + sub * h
+            b = t[k + 1] if sub == substeps - 1 else a + h
+            while event < len(event_times) and event_times[event] <= b:
+                when = event_times[event]
+                if when > a:
+                    _rk4(a, when, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static,
+                         rows, limits, stick, lift_off, work)  # fmt: skip
+                    a = when
+                _step(event_wheels[event], event_rises[event], a, k, t, u, u_rate, offset, q, v, m_inv, contact, kt,
+                      ct, static, lift_off, now_loads, now_raw)  # fmt: skip
+                event += 1
+            if b > a:
+                _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
+                     limits, stick, lift_off, work)  # fmt: skip
+            for j in range(rows.shape[0]):  # return mapping: a slipping element's force stays at its limit
+                stroke = 0.0
+                for d in range(dofs):
+                    stroke += rows[j, d] * q[d]
+                trial = stick[j] * (stroke - z[j])
+                if trial > limits[j]:
+                    z[j] = stroke - limits[j] / stick[j]
+                elif trial < -limits[j]:
+                    z[j] = stroke + limits[j] / stick[j]
+            _tyre_forces(b, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, now_loads, now_raw)
+            if lift_off:
+                for w in range(wheels):
+                    crossing = previous[w] != now_raw[w]
+                    at = b if not crossing else b - (b - start) * now_raw[w] / (now_raw[w] - previous[w])
+                    if not airborne[w] and now_raw[w] < 0:
+                        airborne[w] = True
+                        if count < max_flights:
+                            flights[count, 0], flights[count, 1], flights[count, 2] = w, at, np.inf
+                            count += 1
+                        else:
+                            overflow = True
+                    elif airborne[w] and now_raw[w] >= 0:
+                        airborne[w] = False
+                        for f in range(count - 1, -1, -1):
+                            if flights[f, 0] == w and flights[f, 2] == np.inf:
+                                flights[f, 2] = at
+                                break
+            for w in range(wheels):
+                previous[w] = now_raw[w]
+        loads[:, k + 1] = now_loads
+    return loads, flights[:count], overflow
+
+
 def warm() -> None:
     """Compile every kernel now (or load it from numba's cache): the first solve after an install
     otherwise waits for the compiler, about 14 s on two cores."""

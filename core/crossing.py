@@ -33,6 +33,7 @@ POINTS_PER_STATION = 2
 MIN_SAMPLES = 200
 MAX_SAMPLES = 2**21
 MAX_APPROACH = 1000.0  # m
+CONTACTS = ("two-way", "lift-off")  # the paper's tyre that may pull the road down, or one that leaves it
 _LEVEL = (Smooth,)  # the profiles that look the same from either end
 
 
@@ -64,6 +65,8 @@ class Crossing:
     traffic : :class:`core.traffic.Traffic` or None. Several vehicles, each wheel on its own trajectory: then
         ``vehicle`` is the traffic's stacked model, ``speed`` the fastest any vehicle goes (it sets the grid),
         and the run starts at t = 0 with every vehicle where the traffic says.
+    contact : "two-way" (the paper's: a tyre may pull the road down) or "lift-off" (a tyre pushes and never
+        pulls: it leaves the road and lands again; see :mod:`core.nonlinear`)
     """
 
     bridge: ModalBridge
@@ -73,9 +76,12 @@ class Crossing:
     response_point: float | None = None
     approach: float | None = None
     traffic: object = None
+    contact: str = "two-way"
 
     def __post_init__(self):
         check_number("speed", self.speed, 0, low_open=True)
+        if self.contact not in CONTACTS:
+            raise ValueError(f"contact = {str(self.contact)[:40]!r} is not one of {', '.join(CONTACTS)}")
         if self.traffic is not None:
             if self.approach:
                 raise ValueError("traffic starts where its vehicles stand at t = 0: it takes no approach")
@@ -96,6 +102,12 @@ class Crossing:
         if self.response_point is None:
             object.__setattr__(self, "response_point", self.bridge.response_point)
         check_number("response_point", self.response_point, 0, self.bridge.span)
+
+    @property
+    def nonlinear(self) -> bool:
+        """Whether the vehicle is solved as it is, nonlinearly: tyres that may leave the road, or suspensions
+        with friction (:mod:`core.nonlinear`)."""
+        return self.contact == "lift-off" or self.vehicle.friction is not None
 
     @property
     def crossing_time(self) -> float:
@@ -453,6 +465,20 @@ class Grid:
             if crossing.traffic is not None and crossing.traffic.transfers_load:
                 loads[b] += crossing.traffic.transfer_loads(self.t[b])
         return loads
+
+    def steps(self, case: int) -> tuple[np.ndarray, list[tuple[float, int, float]]]:
+        """Case ``case``'s road as a continuous elevation (W, n) and its sudden steps (time, wheel, rise): the
+        entry step and the exit joint, met by each wheel at its own time, generally between samples."""
+        crossing, positions = self.crossings[case], self.positions[case]
+        continuous = self.elevation[case].copy()
+        events = []
+        joint, at = exit_step(crossing.profile)
+        for rise, where, times in ((crossing.profile.entry_step, 0.0, crossing.entry_times()),
+                                   (joint, at, crossing.exit_times())):  # fmt: skip
+            if rise:
+                continuous -= rise * (positions >= where)
+                events += [(float(time), wheel, float(rise)) for wheel, time in enumerate(times) if np.isfinite(time)]
+        return continuous, sorted(events)
 
     def _road_initial_loads(self) -> np.ndarray:
         rise = np.array([c.profile.entry_step for c in self.crossings], dtype=float)

@@ -90,6 +90,7 @@ class Result:
     effects: tuple = ()
     windows: int = 0
     window_passes: int = 0
+    flights: tuple = ()
 
     @property
     def tau(self) -> np.ndarray:
@@ -139,9 +140,31 @@ class Result:
         return float(np.max(self.y_constant_force))
 
     @property
+    def contact(self) -> str:
+        return self.crossing.contact if self.crossing is not None else "two-way"
+
+    @property
     def lift_off(self) -> bool:
-        """A wheel load goes negative: a real tyre would leave the road."""
+        """A tyre leaves the road: it flew (lift-off contact), or its load goes negative (two-way contact, where
+        a real tyre would have left the road)."""
+        if self.contact == "lift-off":
+            return bool(self.flights)
         return bool(np.min(self.load_coupled) < 0 or np.min(self.load_initial) < 0)
+
+    def flight_summary(self) -> list[dict]:
+        """Each flight of the coupled run: the wheel (from 1), when it leaves and lands (s; inf if it is still
+        in the air at the end), how long it is airborne (s) and the peak load within 0.2 s of landing (over the
+        static load)."""
+        rows = []
+        for wheel, start, end in self.flights:
+            static = float(self.crossing.vehicle.static_loads[wheel])
+            after = (self.t >= end) & (self.t <= end + 0.2)
+            landing = float(np.max(self.load_coupled[wheel][after])) / static if np.isfinite(end) and after.any() \
+                else None  # fmt: skip
+            rows.append({"wheel": wheel + 1, "start_s": start, "end_s": end if np.isfinite(end) else None,
+                         "airborne_s": (end if np.isfinite(end) else float(self.t[-1])) - start,
+                         "landing_ratio": landing})  # fmt: skip
+        return rows
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -149,10 +172,16 @@ class Result:
         notes = []
         if not self.converged:
             notes.append(f"The coupling iteration {self.message}; the coupled results are not reliable.")
-        if self.lift_off:
+        if self.lift_off and self.contact == "lift-off":
+            for flight in self.flight_summary():
+                lands = (f"lands at {flight['landing_ratio']:.2g}× its static load" if flight["landing_ratio"]
+                         is not None else "is still in the air at the end")  # fmt: skip
+                notes.append(f"Wheel {flight['wheel']} is in the air for {1000 * flight['airborne_s']:.0f} ms from "
+                             f"t = {flight['start_s']:.3f} s; {lands}.")  # fmt: skip
+        elif self.lift_off:
             notes.append(
                 "A wheel load goes negative: a real tyre would lift off the road. The model keeps "
-                "two-way contact, so these results are only indicative."
+                "two-way contact, so these results are only indicative: solve with lift-off contact."
             )
         traffic = self.crossing.traffic if self.crossing is not None else None
         if traffic is not None and any(m.acceleration_m_per_s2 for m in traffic.movers):
@@ -247,6 +276,8 @@ class Result:
             "amplification_constant_force": self.amplification_constant_force,
             "static_deflection_m": self.static_deflection,
             "lift_off": self.lift_off,
+            "contact": self.contact,
+            "flights": self.flight_summary(),
             "guideline": None
             if self.guideline is None
             else {

@@ -16,7 +16,7 @@ A scenario round-trips through JSON and TOML with the same keys::
                file (a vehicle-file object, with model = "file")
     [road]     step_height_m, exit_step_height_m (optional), roughness, seed, tyre_patch_m, approach_m,
                profile ({x_m: [...], height_m: [...]}, optional)
-    speed_m_per_s, gravity_m_per_s2, response_point_m (optional)
+    speed_m_per_s, gravity_m_per_s2, response_point_m (optional), contact ("two-way" or "lift-off", optional)
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .crossing import CONTACTS
 from .files import read_keyed
 from .modes_file import ModeTable, read_modes
 from .parameters import PARAMETERS
@@ -152,6 +153,7 @@ class Scenario:
     duration_s: float | None = None
     mode_damping: tuple[float, ...] | None = None
     rayleigh: tuple[float, float] | None = None
+    contact: str = "two-way"
 
     def with_traffic(self, traffic) -> Scenario:
         """This scenario with ``traffic`` (a :class:`core.traffic.Traffic` of copies of this scenario's vehicle,
@@ -175,7 +177,7 @@ class Scenario:
         traffic = Traffic(tuple(entry.vehicle(self.gravity_m_per_s2) for entry in self.traffic),
                           tuple(entry.mover() for entry in self.traffic), single.bridge.span, self.duration_s)
         return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
-                        traffic=traffic)  # fmt: skip
+                        traffic=traffic, contact=single.contact)  # fmt: skip
 
     def case(self):
         """The non-dimensional :class:`core.case.Case` of this scenario (validated there)."""
@@ -185,7 +187,7 @@ class Scenario:
                   "tyre_patch": self.tyre_patch_m, "approach": self.approach_m, "modes_table": self.modes_table,
                   "measured_profile": self.measured_profile, "vehicle_file": self.vehicle_file,
                   "response_point": self.response_point_m, "exit_step": self.exit_step_height_m,
-                  "mode_damping": self.mode_damping, "rayleigh": self.rayleigh}  # fmt: skip
+                  "mode_damping": self.mode_damping, "rayleigh": self.rayleigh, "contact": self.contact}  # fmt: skip
         if len(self.spans_m) > 1:
             beyond["spans"] = tuple(self.spans_m)
         return Case.from_physical(
@@ -243,6 +245,8 @@ class Scenario:
                 data["duration_s"] = self.duration_s
         if self.response_point_m is not None:
             data["response_point_m"] = self.response_point_m
+        if self.contact != "two-way":
+            data["contact"] = self.contact
         data.update({"effects": list(self.effects), "fatigue": list(self.fatigue), "realisations": self.realisations,
                      "method": self.method})  # fmt: skip
         if self.tol is not None:
@@ -257,7 +261,7 @@ class Scenario:
 
 
 TOP_KEYS = ("bridge", "vehicle", "road", "speed_m_per_s", "gravity_m_per_s2", "response_point_m", "effects", "fatigue",
-            "realisations", "method", "tol", "traffic", "duration_s")  # fmt: skip
+            "realisations", "method", "tol", "traffic", "duration_s", "contact")  # fmt: skip
 TRAFFIC_KEYS = ("vehicle", "front_axle_m", "speed_m_per_s", "acceleration_m_per_s2", "direction")
 MAX_TRAFFIC = 20
 METHODS = ("iterative", "monolithic")
@@ -337,6 +341,7 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         tol=_number(label, "", data, "tol", None),
         traffic=traffic,
         duration_s=_number(label, "", data, "duration_s", None),
+        contact=check_choice(f"{label}: contact", _text(label, "contact", data, "contact", "two-way"), CONTACTS),
     )
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import budget
+from . import budget, nonlinear
 from .case import Case
 from .coupling import UPDATES, couple, solve_monolithic
 from .crossing import Crossing, Grid
@@ -129,16 +129,28 @@ def solve_crossings(
     sections = [[SectionEffect(crossing.bridge, effect) for effect in effects] for crossing in crossings]
     for crossing in {crossing.batch_key(time_step): crossing for crossing in crossings}.values():
         budget.check(budget.cost(crossing, method, update, time_step), memory_budget)  # the key sets the cost
+    if method == "monolithic" and any(crossing.nonlinear for crossing in crossings):
+        raise ValueError("the monolithic route keeps two-way contact and linear suspensions: solve lift-off "
+                         "contact and leaf-spring friction by the iterative route (method iterative)")  # fmt: skip
     grid = Grid.of(crossings, time_step)
 
     static_loads = np.broadcast_to(grid.road_loads.static_loads[:, :, None], grid.initial_loads.shape)
     states = {"constant_force": grid.modal_states(static_loads), "initial": grid.modal_states(grid.initial_loads)}
-    y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     if method == "iterative":
         initial = grid.wheel_response(*states["initial"][1:])
         solutions = couple(grid, tol, max_iterations, update, initial)
     else:
         solutions = solve_monolithic(grid)
+    flights = [() for _ in crossings]
+    for i, crossing in enumerate(grid.crossings):  # the vehicle as it is, where it is not linear
+        linear = crossing.vehicle.friction is None
+        if not crossing.nonlinear or linear and not (nonlinear.pulls(grid.initial_loads[i])
+                                                     or nonlinear.pulls(solutions[i].loads)):  # fmt: skip
+            continue  # two-way contact never pulls here: the same equations, the same answer
+        grid.initial_loads[i], solutions[i], flights[i] = nonlinear.solve(grid.take(np.array([i])), tol,
+                                                                          max_iterations)  # fmt: skip
+        states["initial"] = grid.modal_states(grid.initial_loads)
+    y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     loads = {"constant_force": static_loads, "initial": grid.initial_loads}
     if effects:
         loads["coupled"] = np.stack([solution.loads for solution in solutions])
@@ -158,6 +170,7 @@ def solve_crossings(
         y_initial=y_initial[:, on] / y_static,
         y_coupled=np.stack([solution.deflection[on] for solution in solutions]) / y_static,
         y_under_wheels=np.stack([solution.under_wheels[:, on] for solution in solutions]) / y_static[:, :, None],
+        flights=flights,
     )  # fmt: skip
 
 
@@ -178,6 +191,7 @@ class SolvedBatch:
     y_initial: np.ndarray
     y_coupled: np.ndarray
     y_under_wheels: np.ndarray
+    flights: list = None  # each case's flights (wheel, start s, end s) with lift-off contact
 
     @property
     def t(self) -> np.ndarray:
@@ -220,5 +234,6 @@ class SolvedBatch:
                 effects=tuple(histories),
                 windows=coupled.windows,
                 window_passes=coupled.window_passes,
+                flights=tuple(self.flights[i]) if self.flights else (),
             ))  # fmt: skip
         return results

@@ -276,7 +276,7 @@ def platoon(case, count: int, gap_m: float = 0.0, acceleration: float = 0.0, dur
             duration_s = min(stopped + RINGING_PERIODS * 2 * math.pi / float(single.bridge.frequencies.min()), 3600.0)
     traffic = Traffic(vehicles, tuple(movers), span, duration_s)
     return Crossing(single.bridge, traffic.vehicle(), single.profile, traffic.top_speed, single.response_point,
-                    traffic=traffic)  # fmt: skip
+                    traffic=traffic, contact=single.contact)  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,10 @@ class LumpedVehicle:
         The generalized forces on ``q`` per m/s² of forward acceleration (N·s², N·m·s² per m): the pitch
         moments of the bodies' longitudinal inertia about the road (:func:`core.vehicles.assemble`). None when
         the bodies' heights are not known: braking is then kinematics only.
+    friction : (rows, limits, stick stiffnesses) or None
+        Friction elements in parallel with suspensions (leaf springs): element j's stroke is rows[j] · q, and it
+        is elastic–perfectly plastic, sticking with stiffness stick[j] until its force reaches limits[j] (N),
+        then sliding (:mod:`core.nonlinear`). None for a linear vehicle.
     blocks : tuple of LumpedVehicle
         When this model stacks vehicles block-diagonally (:meth:`core.traffic.Traffic.vehicle`), those
         vehicles: its road model is theirs side by side, exactly block-diagonal (copies of one vehicle share
@@ -65,6 +69,7 @@ class LumpedVehicle:
     static_loads: np.ndarray
     name: str = "lumped vehicle"
     braking: np.ndarray | None = None
+    friction: tuple | None = None  # (rows (E, dofs), limits F_c (E,), stick stiffnesses (E,)): leaf springs
     blocks: tuple = ()  # the vehicles stacked block-diagonally into this one (traffic), each its own model
 
     def __post_init__(self):

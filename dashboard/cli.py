@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core import __version__, compiled
+from core import CONTACTS, __version__, compiled
 from core import files as from_files
 from core.case import Case
 from core.effects import Effect
@@ -173,6 +173,10 @@ def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--profile-file", type=Path, metavar="PATH",
                         help="a measured road profile: CSV rows x, height in metres from the bridge entry")  # fmt: skip
     parser.add_argument("--seed", type=_integer, default=None, help="roughness realisation, 0–2³²−1 [default: 0]")
+    parser.add_argument("--contact", choices=CONTACTS, default=None,
+                        help="tyre contact: two-way (the paper's: a tyre may pull the road down) or lift-off (a tyre "
+                        "pushes and never pulls: it leaves the road and lands again; iterative route only) "
+                        "[default: two-way]")  # fmt: skip
     parser.add_argument("--approach", type=_number, default=None, metavar="METRES",
                         help="rough road before the entry, 0–1000 m; the vehicle starts at rest there "
                         "[default: 0]")  # fmt: skip
@@ -291,6 +295,7 @@ def runs_as_it_is(args) -> bool:
 
 
 MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", "seed": 0, "approach": 0.0,
+                  "contact": "two-way",
                   "tyre_patch": 0.0, "exit_step_mm": 0.0}  # fmt: skip
 # Options that describe the case, which --scenario gives whole: each defaults to None, so that one given is
 # seen as given even when its value equals the default.
@@ -432,7 +437,7 @@ def with_physical_options(case: Case, args) -> Case:
 def model_from_args(args) -> dict:
     """The Case fields of the vehicle, bridge and road options."""
     fields = {"vehicle": args.vehicle, "roughness": args.roughness, "seed": args.seed, "tyre_patch": args.tyre_patch,
-              "approach": args.approach}  # fmt: skip
+              "approach": args.approach, "contact": args.contact}  # fmt: skip
     if args.spans:
         fields["spans"] = args.spans
     if args.modes_file is not None:
@@ -494,6 +499,8 @@ def model_command(case: Case) -> list[str]:
         words += ["--response-point", repr(case.response_point)]
     if case.exit_step:
         words += ["--exit-step-mm", repr(1000 * case.exit_step)]
+    if case.contact != "two-way":
+        words += ["--contact", case.contact]
     return words
 
 

@@ -1,0 +1,123 @@
+"""The vehicle as it is: tyres that leave the road, and leaf springs whose friction locks them.
+
+The paper's scheme drives the vehicle over the deflected road on its own, then the bridge under the wheel
+loads, so the vehicle pass may be nonlinear. Here it is a compiled time-stepping of the vehicle
+(:func:`core.compiled.nonlinear_vehicle`: classical Runge–Kutta, at least SUBSTEPS_PER_PERIOD steps per
+period of the vehicle's fastest mode, split at the road's steps); the bridge pass stays the exact modal
+filter. GMRES and the march assume a linear map, so the coupling is the paper's averaging with Anderson
+acceleration (plain averaging if that fails), and the result says which.
+
+* **Lift-off contact.** A tyre's load is P = max(0, P_s + k_t δ + c_t δ̇), δ its compression's change from
+  static: it pushes and never pulls. In the air it carries nothing, the bridge feels nothing from it, and
+  the vehicle moves under gravity and its suspension until the tyre lands. For the paper's sprung mass the
+  tyre is its spring and damper. A step's damper impulse c_t Δu is applied when the tyre is on the road and
+  it pushes (a rise); a dip's would pull, and is not.
+* **Friction** (leaf springs, :class:`core.vehicles.Axle` ``friction``): an elastic–perfectly plastic element
+  in parallel with the suspension, sticking with stiffness k_stick until its force reaches F_c, then sliding
+  at F_c; its slip is return-mapped after each step.
+
+A lift-off case whose two-way solution never pulls (on the rigid road and coupled) is that solution: the
+same equations hold, so lift-off equals two-way to the last digit there, and costs nothing more.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import compiled
+from .coupling import CoupledSolution, iterate
+
+SUBSTEPS_PER_PERIOD = 64  # Runge–Kutta steps per period of the vehicle's fastest mode (stuck leaf springs too)
+MAX_SUBSTEPS = 512
+MAX_FLIGHTS = 10_000
+
+
+def pulls(loads: np.ndarray) -> bool:
+    """Whether any wheel load goes below zero: a tyre pulling the road down."""
+    return bool(np.min(loads) < 0)
+
+
+def substeps(vehicle, dt: float) -> int:
+    """Runge–Kutta steps per sample interval ``dt`` (s) for ``vehicle``."""
+    stiffness = vehicle.total_stiffness()
+    if vehicle.friction is not None:  # stuck, a leaf spring is stiffer
+        rows, _, stick = vehicle.friction
+        stiffness = stiffness + rows.T @ np.diag(stick) @ rows
+    fastest = float(np.sqrt(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(vehicle.mass, stiffness))))))
+    return int(min(max(4, math.ceil(dt * fastest * SUBSTEPS_PER_PERIOD / (2 * math.pi))), MAX_SUBSTEPS))
+
+
+class VehiclePass:
+    """The wheel loads (W, n) of a grid's one vehicle driven over its road lowered by a deflection; the last
+    pass's flights in :attr:`flights` ((wheel, start s, end s), wheels from 0)."""
+
+    def __init__(self, grid):
+        crossing = grid.crossing
+        vehicle = self.vehicle = crossing.vehicle
+        self.t = np.ascontiguousarray(grid.t[0])
+        self.continuous, events = grid.steps(0)
+        self.rate = np.ascontiguousarray(grid.elevation_rate[0] * np.ones_like(self.continuous))
+        self.events = (np.array([e[0] for e in events], dtype=float), np.array([e[1] for e in events], dtype=np.int64),
+                       np.array([e[2] for e in events], dtype=float))  # fmt: skip
+        dofs = vehicle.mass.shape[0]
+        rows, limits, stick = vehicle.friction if vehicle.friction is not None else \
+            (np.zeros((0, dofs)), np.zeros(0), np.zeros(0))  # fmt: skip
+        self.model = tuple(np.ascontiguousarray(part, dtype=float) for part in (
+            np.linalg.inv(vehicle.mass), vehicle.stiffness, vehicle.damping, vehicle.contact, vehicle.tyre_stiffness,
+            vehicle.tyre_damping, vehicle.static_loads, rows, limits, stick))  # fmt: skip
+        self.substeps = substeps(vehicle, float(grid.dt[0]))
+        self.lift_off = crossing.contact == "lift-off"
+        self.flights: tuple = ()
+        self.overflow = False
+
+    def __call__(self, deflection: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        surface = np.ascontiguousarray(self.continuous - deflection)
+        surface_rate = np.ascontiguousarray(self.rate - rate)
+        loads, flights, self.overflow = compiled.nonlinear_vehicle(
+            self.t, surface, surface_rate, *self.model, *self.events, self.substeps, self.lift_off, MAX_FLIGHTS)
+        self.flights = tuple((int(w), float(start), float(end)) for w, start, end in flights)
+        return loads
+
+
+class _NonlinearGrid:
+    """A grid of one crossing whose vehicle pass is :class:`VehiclePass`: what :func:`core.coupling.iterate`
+    reads from a :class:`core.crossing.Grid`."""
+
+    def __init__(self, grid, vehicle_pass: VehiclePass):
+        self._grid, self._pass = grid, vehicle_pass
+        self.initial_loads = vehicle_pass(np.zeros_like(vehicle_pass.continuous), 0.0)[None]
+
+    def __getattr__(self, name):
+        return getattr(self._grid, name)
+
+    def __len__(self) -> int:
+        return 1
+
+    def take(self, members) -> _NonlinearGrid:
+        return self
+
+    def loads_on(self, deflection: np.ndarray, deflection_rate: np.ndarray) -> np.ndarray:
+        return self._pass(deflection[0], deflection_rate[0])[None]
+
+
+def solve(grid, tol: float, max_iterations: int) -> tuple[np.ndarray, CoupledSolution, tuple]:
+    """The nonlinear vehicle's initial loads (on the undeflected road), its coupled solution and the
+    coupled run's flights, for a grid of one crossing."""
+    vehicle_pass = VehiclePass(grid)
+    nonlinear = _NonlinearGrid(grid, vehicle_pass)
+    initial = nonlinear.initial_loads
+    start = grid.bridge_response(initial)
+    solution = iterate(nonlinear, tol, max_iterations, "anderson", start)[0]
+    how = "nonlinear vehicle: the paper's averaging with Anderson acceleration"
+    if not solution.converged:
+        first = solution
+        solution = iterate(nonlinear, tol, max_iterations, "average", start)[0]
+        how = f"nonlinear vehicle: Anderson-accelerated averaging {first.message}, then the paper's plain averaging"
+    if vehicle_pass.overflow:
+        how += f"; more than {MAX_FLIGHTS} flights, the first listed"
+    solution = CoupledSolution(solution.loads, solution.deflection, solution.under_wheels, solution.converged,
+                               solution.iterations, solution.residuals, f"{solution.message} ({how})",
+                               solution.route)  # fmt: skip
+    return initial[0], solution, vehicle_pass.flights
