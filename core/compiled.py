@@ -655,6 +655,35 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
 
 
 @njit(cache=True)
+def _friction_force(stroke, slip, limit, stick):
+    """An elastic–perfectly plastic element's force: its spring k_stick (stroke − slip), at most ±F_c."""
+    return min(max(stick * (stroke - slip), -limit), limit)
+
+
+@njit(cache=True)
+def _slip_after(stroke, slip, limit, stick):
+    """The element's slip after a step to ``stroke`` (return mapping): a sliding element's force stays at F_c."""
+    trial = stick * (stroke - slip)
+    if trial > limit:
+        return stroke - limit / stick
+    if trial < -limit:
+        return stroke + limit / stick
+    return slip
+
+
+@njit(cache=True)
+def friction_forces(strokes, limit, stick):
+    """The forces of one friction element driven through ``strokes`` from rest, as the vehicle pass computes
+    them (its force at each stroke, then its slip updated)."""
+    forces = np.empty(len(strokes))
+    slip = 0.0
+    for k in range(len(strokes)):
+        slip = _slip_after(strokes[k], slip, limit, stick)
+        forces[k] = _friction_force(strokes[k], slip, limit, stick)
+    return forces
+
+
+@njit(cache=True)
 def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, out, raw):
     """Each tyre's load at time ``tau`` in sample interval k: ``raw`` the linear law P_s + k_t δ + c_t δ̇ (the
     surface held linearly between samples, with the steps met so far in ``offset``), ``out`` it clipped at 0
@@ -689,7 +718,7 @@ def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damp
         stroke = 0.0
         for d in range(dofs):
             stroke += rows[j, d] * q[d]
-        element = min(max(stick[j] * (stroke - z[j]), -limits[j]), limits[j])
+        element = _friction_force(stroke, z[j], limits[j], stick[j])
         for d in range(dofs):
             force[d] -= rows[j, d] * element
     for d in range(dofs):
@@ -793,15 +822,11 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
             if b > a:
                 _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
                      limits, stick, lift_off, work)  # fmt: skip
-            for j in range(rows.shape[0]):  # return mapping: a slipping element's force stays at its limit
+            for j in range(rows.shape[0]):
                 stroke = 0.0
                 for d in range(dofs):
                     stroke += rows[j, d] * q[d]
-                trial = stick[j] * (stroke - z[j])
-                if trial > limits[j]:
-                    z[j] = stroke - limits[j] / stick[j]
-                elif trial < -limits[j]:
-                    z[j] = stroke + limits[j] / stick[j]
+                z[j] = _slip_after(stroke, z[j], limits[j], stick[j])
             _tyre_forces(b, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, now_loads, now_raw)
             if lift_off:
                 for w in range(wheels):

@@ -12,6 +12,12 @@ JSON (TOML takes the same keys)::
 Positions ξ are measured backwards from the leading axle; ``articulation`` is null or
 ``{"tractor": 0, "trailer": 1, "position_m": 3.5}``; a body with pitch inertia 0 has bounce only.
 
+An axle may give ``"suspension": {"kind": "leaf", "friction_N": F_c, "stick_stiffness_N_per_m": k_stick}``
+besides its spring and damper: interleaf friction in parallel, sticking with k_stick until its force reaches F_c,
+then sliding (the vehicle is then solved nonlinearly, :mod:`core.nonlinear`); or ``{"kind": "air"}``, the
+"road-friendly" preset (:func:`core.vehicles.air_sprung`: its sprung share at 1.5 Hz with 30 % damping), which
+sets the spring and damper itself, so the axle gives neither; or ``{"kind": "linear"}``, as with no key.
+
 For braking, each body may give ``cg_height_m``, its centre of mass above the road, and the articulation
 ``height_m``, the fifth wheel's: every body's or none, and the articulation's with them. With them a
 braking vehicle's axle loads transfer (:mod:`core.traffic`); without, its braking is kinematics only.
@@ -20,6 +26,7 @@ braking vehicle's axle loads transfer (:mod:`core.traffic`); without, its brakin
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,7 +35,7 @@ import numpy as np
 from .files import read_keyed
 from .validation import known_keys, unit_slip
 from .vehicle import LumpedVehicle
-from .vehicles import GRAVITY, SPECS, Articulation, Axle, Body, assemble
+from .vehicles import GRAVITY, SPECS, Articulation, Axle, Body, air_sprung, assemble
 
 MAX_BYTES = 1_000_000
 # A B-triple road train has 11 to 13 axles and heavy-haul modular trailers in normal traffic up to about
@@ -52,6 +59,10 @@ TOP_KEYS = ("name", "source", "bodies", "axles", "articulation")
 BODY_KEYS = {"mass_kg": "mass", "pitch_inertia_kg_m2": "pitch_inertia", "centre_m": "centre",
              "cg_height_m": "cg_height"}  # fmt: skip
 OPTIONAL = ("tyre_damping_N_s_per_m", "cg_height_m", "height_m")  # missing: 0 for the damper, unknown for heights
+SUSPENSIONS = ("linear", "leaf", "air")
+LEAF_KEYS = ("kind", "friction_N", "stick_stiffness_N_per_m")
+STICK_STIFFNESS = (1.0e3, 1.0e10)  # N/m
+FRICTION_LOAD_FACTOR = 10  # a leaf's friction above 10 times the axle's static load is a slip of units
 AXLE_KEYS = {"position_m": "position", "mass_kg": "mass", "suspension_stiffness_N_per_m": "suspension_stiffness",
              "suspension_damping_N_s_per_m": "suspension_damping", "tyre_stiffness_N_per_m": "tyre_stiffness",
              "tyre_damping_N_s_per_m": "tyre_damping"}  # fmt: skip
@@ -87,7 +98,10 @@ class VehicleSpec:
             "source": self.source,
             "bodies": [{key: getattr(body, field) for key, field in BODY_KEYS.items()
                         if getattr(body, field) is not None} for body in self.bodies],  # fmt: skip
-            "axles": [{"body": axle.body, **{key: getattr(axle, field) for key, field in AXLE_KEYS.items()}}
+            "axles": [{"body": axle.body, **{key: getattr(axle, field) for key, field in AXLE_KEYS.items()},
+                       **({"suspension": {"kind": "leaf", "friction_N": axle.friction,
+                                          "stick_stiffness_N_per_m": axle.stick_stiffness}}
+                          if axle.friction or axle.stick_stiffness else {})}
                       for axle in self.axles],  # fmt: skip
             "articulation": None if self.articulation is None else {
                 "tractor": self.articulation.tractor, "trailer": self.articulation.trailer,
@@ -122,16 +136,21 @@ def spec_from_dict(data, label: str = "vehicle file") -> VehicleSpec:
         bodies.append(Body(**{field: _number(label, f"bodies[{i}].{key}", body, key)
                               for key, field in BODY_KEYS.items()}))  # fmt: skip
     _check_heights(label, data["bodies"])
-    axles = []
+    axles, air = [], []
     for i, axle in enumerate(_objects(label, "axles", data["axles"])):
-        known_keys(label, f"axles[{i}].", axle, {"body", *AXLE_KEYS})
+        known_keys(label, f"axles[{i}].", axle, {"body", "suspension", *AXLE_KEYS})
+        suspension = _suspension(label, i, axle)
+        if suspension["kind"] == "air":
+            air.append(i)
+            axle = {**axle, "suspension_stiffness_N_per_m": 1e6, "suspension_damping_N_s_per_m": 0.0}  # set below
         body = axle.get("body")
         if not isinstance(body, int) or isinstance(body, bool) or not 0 <= body < len(bodies):
             raise ValueError(f"{label}: axles[{i}].body = {str(body)[:20]} must be a body index from 0 to "
                              f"{len(bodies) - 1}")  # fmt: skip
         values = {field: _number(label, f"axles[{i}].{key}", axle, key) for key, field in AXLE_KEYS.items()}
         values["tyre_damping"] = values["tyre_damping"] or 0.0
-        axles.append(Axle(body, **values))
+        axles.append(Axle(body, **values, friction=suspension.get("friction_N", 0.0),
+                          stick_stiffness=suspension.get("stick_stiffness_N_per_m", 0.0)))  # fmt: skip
     articulation = _articulation(label, data.get("articulation"), len(bodies))
     if articulation is not None and (bodies[0].cg_height is None) != (articulation.height is None):
         given, missing = (("articulation.height_m", "cg_height_m") if bodies[0].cg_height is None
@@ -139,13 +158,50 @@ def spec_from_dict(data, label: str = "vehicle file") -> VehicleSpec:
         raise ValueError(f"{label}: {given} is given but {missing} is not: a braking load transfer needs the "
                          "bodies' cg_height_m and the articulation's height_m together")  # fmt: skip
     _check_support(label, bodies, axles, articulation)
+    if air:
+        try:
+            axles = air_sprung(bodies, axles, articulation, air)
+        except (ValueError, np.linalg.LinAlgError) as error:
+            raise ValueError(f"{label}: the vehicle cannot be assembled: {error}") from None
     spec = VehicleSpec(str(data.get("name", label))[:80], str(data.get("source", ""))[:200], tuple(bodies),
                        tuple(axles), articulation, label)  # fmt: skip
     try:
-        spec.model()
+        model = spec.model()
     except (ValueError, np.linalg.LinAlgError) as error:
         raise ValueError(f"{label}: the vehicle cannot be assembled: {error}") from None
+    for i, (axle, load) in enumerate(zip(axles, model.static_loads, strict=True)):
+        if axle.friction > FRICTION_LOAD_FACTOR * load:
+            raise ValueError(f"{label}: axles[{i}].suspension.friction_N = {axle.friction:g} is above "
+                             f"{FRICTION_LOAD_FACTOR} times the axle's static load ({load:.4g} N): interleaf "
+                             "friction is a fraction of the load a leaf spring carries")  # fmt: skip
     return spec
+
+
+def _suspension(label: str, i: int, axle: dict) -> dict:
+    """An axle's ``suspension``: its kind, and a leaf spring's friction and stick stiffness, checked."""
+    where = f"axles[{i}].suspension"
+    suspension = axle.get("suspension", {"kind": "linear"})
+    if not isinstance(suspension, dict):
+        raise ValueError(f"{label}: {where} must be an object with a kind ({', '.join(SUSPENSIONS)})")
+    known_keys(label, f"{where}.", suspension, LEAF_KEYS)
+    kind = suspension.get("kind", "linear")
+    if kind not in SUSPENSIONS:
+        raise ValueError(f"{label}: {where}.kind = {str(kind)[:40]!r} is not one of {', '.join(SUSPENSIONS)}")
+    extra = [key for key in ("friction_N", "stick_stiffness_N_per_m") if key in suspension]
+    if kind != "leaf" and extra:
+        raise ValueError(f"{label}: {where}.{extra[0]} belongs to a leaf spring; this suspension is {kind}")
+    if kind == "air":
+        given = [key for key in ("suspension_stiffness_N_per_m", "suspension_damping_N_s_per_m") if key in axle]
+        if given:
+            raise ValueError(f"{label}: axles[{i}].{given[0]} is given, but an air suspension's spring and damper "
+                             "come from its preset (1.5 Hz, 30 % damping); give one or the other")  # fmt: skip
+        return {"kind": "air"}
+    if kind == "leaf":
+        friction = _number(label, f"{where}.friction_N", suspension, "friction_N", (0.0, math.inf, "N", ()))
+        stick = _number(label, f"{where}.stick_stiffness_N_per_m", suspension, "stick_stiffness_N_per_m",
+                        (*STICK_STIFFNESS, "N/m", (("kN/m", 1e3), ("MN/m", 1e6))))  # fmt: skip
+        return {"kind": "leaf", "friction_N": friction, "stick_stiffness_N_per_m": stick}
+    return {"kind": "linear"}
 
 
 def _articulation(label: str, joint, bodies: int) -> Articulation | None:
@@ -207,8 +263,9 @@ def _objects(label, key, items):
     return items
 
 
-def _number(label, where, mapping, key):
-    """The value of ``key``, a finite number within its plausible range (:data:`RANGES`), with a unit hint."""
+def _number(label, where, mapping, key, limits=None):
+    """The value of ``key``, a finite number within its plausible range (:data:`RANGES`, or ``limits``: low,
+    high, unit, slips), with a unit hint."""
     if key not in mapping:
         if key in OPTIONAL:
             return None
@@ -216,7 +273,9 @@ def _number(label, where, mapping, key):
     value = mapping[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or abs(value) == float("inf"):
         raise ValueError(f"{label}: {where} = {str(value)[:40]!r} is not a finite number")
-    if key == "mass_kg":
+    if limits is not None:
+        low, high, unit, slips = limits
+    elif key == "mass_kg":
         low, high, unit, slips = (*(AXLE_MASS if where.startswith("axles") else BODY_MASS), "kg", (("t", 1000.0),))
     else:
         low, high, unit, slips = RANGES[key if key in RANGES else "position"]

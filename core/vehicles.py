@@ -49,7 +49,9 @@ class Body:
 
 @dataclass(frozen=True)
 class Axle:
-    """An axle on ``body`` at ξ = ``position`` (m), with its suspension and tyre."""
+    """An axle on ``body`` at ξ = ``position`` (m), with its suspension and tyre. A leaf spring adds interleaf
+    friction in parallel: an elastic–perfectly plastic element that sticks with ``stick_stiffness`` (N/m) until
+    its force reaches ``friction`` (N), then slides (:mod:`core.nonlinear`); 0 for none."""
 
     body: int
     position: float
@@ -58,6 +60,28 @@ class Axle:
     suspension_damping: float
     tyre_stiffness: float
     tyre_damping: float = 0.0
+    friction: float = 0.0
+    stick_stiffness: float = 0.0
+
+
+AIR_FREQUENCY_HZ, AIR_DAMPING = 1.5, 0.3  # the "road-friendly" class: bounce at most 2 Hz, damping at least 20 %
+
+
+def air_sprung(bodies, axles, articulation=None, which=None, gravity: float = GRAVITY) -> list[Axle]:
+    """``axles`` with the suspensions of those in ``which`` (default: all) set to the air preset: each carries its
+    sprung share of the static load (its static load over g less its own mass) at AIR_FREQUENCY_HZ with damping
+    ratio AIR_DAMPING, and no friction. The shares depend on the springs, so the preset is iterated to them."""
+    chosen = set(range(len(axles))) if which is None else set(which)
+    omega = 2 * np.pi * AIR_FREQUENCY_HZ
+    axles = list(axles)
+    for _ in range(6):  # the static loads settle in a few rounds (exact for one axle per body side)
+        loads = assemble(bodies, axles, articulation, name="air", gravity=gravity).static_loads
+        sprung = [max(load / gravity - axle.mass, 1.0) for load, axle in zip(loads, axles, strict=True)]
+        axles = [Axle(a.body, a.position, a.mass, float(share * omega**2), float(2 * AIR_DAMPING * share * omega),
+                      a.tyre_stiffness,
+                      a.tyre_damping) if i in chosen else a
+                 for i, (a, share) in enumerate(zip(axles, sprung, strict=True))]  # fmt: skip
+    return axles
 
 
 @dataclass(frozen=True)
@@ -101,8 +125,7 @@ def assemble(
     contact = np.zeros((len(axles), size))
     for a, axle in enumerate(axles):
         mass[index["axle", a], index["axle", a]] = axle.mass
-        stretch = -body_point(axle.body, axle.position)
-        stretch[index["axle", a]] += 1.0
+        stretch = _stretch(body_point, index, axle, a)
         stiffness += axle.suspension_stiffness * np.outer(stretch, stretch)
         damping += axle.suspension_damping * np.outer(stretch, stretch)
         contact[a, index["axle", a]] = 1.0
@@ -136,6 +159,12 @@ def assemble(
 
     positions = np.array([a.position for a in axles], dtype=float)
     braking = _braking(bodies, axles, articulation, static_loads, gravity, index)
+    rubbing = [a for a, axle in enumerate(axles) if axle.friction > 0 or axle.stick_stiffness > 0]
+    friction = None
+    if rubbing:  # each leaf spring's stroke, as its suspension's stretch, in the reduced coordinates
+        rows = np.array([_stretch(body_point, index, axles[a], a) for a in rubbing]) @ transform
+        friction = (rows, np.array([axles[a].friction for a in rubbing], dtype=float),
+                    np.array([axles[a].stick_stiffness for a in rubbing], dtype=float))  # fmt: skip
     return LumpedVehicle(
         mass=reduce(mass),
         damping=reduce(damping),
@@ -147,7 +176,15 @@ def assemble(
         static_loads=static_loads,
         name=name,
         braking=None if braking is None else transform.T @ braking,
+        friction=friction,
     )
+
+
+def _stretch(body_point, index, axle: Axle, a: int) -> np.ndarray:
+    """The row giving axle ``a``'s suspension stretch (axle less the body above it) from the full coordinates."""
+    stretch = -body_point(axle.body, axle.position)
+    stretch[index["axle", a]] += 1.0
+    return stretch
 
 
 def _braking(bodies, axles, articulation, static_loads, gravity, index) -> np.ndarray | None:
@@ -260,6 +297,28 @@ def five_axle(gravity: float = GRAVITY, keep: bool = False) -> LumpedVehicle:
     return _built((bodies, axles, Articulation(0, 1, 3.3, 1.2), "five-axle articulated truck"), gravity, keep)
 
 
+LEAF_FRICTION_SHARE = 0.1  # a leaf spring's interleaf friction: about a tenth of the load it carries
+LEAF_STICK_FACTOR = 5.0  # stuck, a leaf spring is several times stiffer than when it slides
+
+
+def five_axle_leaf(gravity: float = GRAVITY, keep: bool = False) -> LumpedVehicle:
+    """The five-axle truck on steel leaf springs: each axle's suspension gains interleaf friction of
+    LEAF_FRICTION_SHARE of its static load, sticking at LEAF_STICK_FACTOR times its spring's stiffness."""
+    bodies, axles, articulation, _ = five_axle(gravity, keep=True)
+    loads = assemble(bodies, axles, articulation, name="five-axle", gravity=gravity).static_loads
+    axles = [Axle(a.body, a.position, a.mass, a.suspension_stiffness, a.suspension_damping, a.tyre_stiffness,
+                  a.tyre_damping, float(LEAF_FRICTION_SHARE * load), LEAF_STICK_FACTOR * a.suspension_stiffness)
+             for a, load in zip(axles, loads, strict=True)]  # fmt: skip
+    return _built((bodies, axles, articulation, "five-axle truck, leaf springs"), gravity, keep)
+
+
+def five_axle_air(gravity: float = GRAVITY, keep: bool = False) -> LumpedVehicle:
+    """The five-axle truck on air springs: every axle's suspension the air preset (:func:`air_sprung`)."""
+    bodies, axles, articulation, _ = five_axle(gravity, keep=True)
+    axles = air_sprung(bodies, axles, articulation, gravity=gravity)
+    return _built((bodies, axles, articulation, "five-axle truck, air springs"), gravity, keep)
+
+
 def sdof(gravity: float = GRAVITY) -> LumpedVehicle:
     """The paper's sprung mass (Fig. 3) with the quarter-car's body: 4.5 t at 2 Hz, ζ = 0.1."""
     return LumpedVehicle.sdof(4500.0, 2 * np.pi * 2.0, 0.1, gravity)
@@ -270,6 +329,8 @@ VEHICLES = {
     "quarter-car": quarter_car,
     "two-axle": two_axle,
     "five-axle": five_axle,
+    "five-axle-leaf": five_axle_leaf,
+    "five-axle-air": five_axle_air,
 }
 # The library models as parts (bodies, axles, articulation, name), for writing them as vehicle files.
 SPECS = {kind: (lambda build=build: build(keep=True)) for kind, build in VEHICLES.items() if kind != "sdof"}
@@ -278,6 +339,8 @@ DESCRIPTIONS = {
     "quarter-car": "quarter-car (2 DOF): body and axle, wheel hop",
     "two-axle": "two-axle rigid truck (4 DOF): bounce, pitch, two axles",
     "five-axle": "five-axle articulated truck (8 DOF): tractor and semi-trailer",
+    "five-axle-leaf": "five-axle truck on steel leaf springs with interleaf friction (nonlinear)",
+    "five-axle-air": "five-axle truck on air springs (1.5 Hz, 30 % damping on each axle)",
 }
 
 
@@ -350,6 +413,8 @@ def scaled(v: LumpedVehicle, mass: float, bounce_frequency: float, bounce_dampin
         static_loads=v.static_loads * mass_factor,
         name=v.name,
         braking=None if v.braking is None else v.braking * mass_factor,
+        friction=None if v.friction is None else (v.friction[0], v.friction[1] * mass_factor,
+                                                  v.friction[2] * stiffness_factor),  # fmt: skip
     )
 
 

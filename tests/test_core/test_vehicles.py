@@ -173,7 +173,7 @@ def test_converged_iteration_equals_the_monolithic_solve(kind, road):
     assert np.max(np.abs(iterative.load_coupled - direct.load_coupled)) < loads * np.max(direct.load_coupled)
 
 
-@pytest.mark.parametrize("kind", list(VEHICLES))
+@pytest.mark.parametrize("kind", [kind for kind in VEHICLES if VEHICLES[kind]().friction is None])  # linear ones
 def test_slow_crossing_gives_the_static_influence_line_of_the_axle_loads(kind):
     case = Case(vehicle=kind, alpha=0.002, zeta_b=0.05)
     # The direct solve: over such a long crossing the paper's iteration can grow for many
