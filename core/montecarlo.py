@@ -36,6 +36,8 @@ class MonteCarlo:
     complete : bool, false when cancelled before every realisation was done
     requested : int, realisations asked for
     dafs : dict, effect label (``KIND@X``) → the coupled DAF of each realisation, for the effects asked for
+    lift_off : ndarray of bool, whether a tyre of each realisation left the road (lift-off contact) or pulled
+        it down (two-way contact)
     """
 
     case: Case
@@ -48,6 +50,7 @@ class MonteCarlo:
     requested: int
     dafs: dict = field(default_factory=dict)
     fatigue: dict = field(default_factory=dict)
+    lift_off: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.seeds)
@@ -62,6 +65,7 @@ class MonteCarlo:
             for q, value in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True):
                 out[f"{name}_p{q}"] = float(value)
         out["fraction_important"] = float(np.mean(self.std_error > THRESHOLD))
+        out["fraction_lift_off"] = float(np.mean(self.lift_off)) if self.lift_off is not None else 0.0
         return out
 
     def daf_statistics(self) -> dict[str, dict[str, float]]:
@@ -123,4 +127,5 @@ def monte_carlo(
     dafs = {effect.label: table[daf_column(effect)] for effect in parse_effects(effects)}
     amplifications = {column: table[column] for effect in parse_effects(fatigue) for column in fatigue_columns(effect)}
     return MonteCarlo(case, table["seed"], table["std_error"], table["max_error"], table["converged"],
-                      table["iterations"], table.complete, realisations, dafs, amplifications)  # fmt: skip
+                      table["iterations"], table.complete, realisations, dafs, amplifications,
+                      table["lift_off"])  # fmt: skip

@@ -198,6 +198,15 @@ class SolvedBatch:
         """Times from the entry (B, n)."""
         return self.grid.t[:, self.on]
 
+    def lift_off(self) -> np.ndarray:
+        """Whether a tyre of each case left the road (lift-off contact) or pulled it down (two-way contact), as
+        :attr:`core.results.Result.lift_off` says."""
+        flights = self.flights or [()] * len(self.solutions)
+        return np.array([bool(flown) if crossing.contact == "lift-off" else
+                         bool(nonlinear.pulls(solution.loads) or nonlinear.pulls(initial))
+                         for crossing, solution, initial, flown in zip(self.grid.crossings, self.solutions,
+                                                                       self.grid.initial_loads, flights, strict=True)])
+
     def error_measures(self) -> tuple[np.ndarray, np.ndarray]:
         """max|ε| and σ_ε of each case (see :func:`core.results.error_measures`)."""
         return error_measures(self.t, self.y_coupled - self.y_initial)

@@ -101,7 +101,7 @@ class SweepTable:
         seeded = "seed" in self.columns  # a Monte Carlo study: the realisation's seed after the contract's
         extra = tuple(name for name in PHYSICAL_COLUMNS if name in self.columns)
         extra += tuple(name for name in self.columns if "@" in name)
-        names = (*COLUMNS, *(("seed",) if seeded else ()), *extra)
+        names = (*COLUMNS, *(("seed", "lift_off") if seeded else ()), *extra)
         stream.write(",".join(names) + "\n")
         for row in zip(*(self.columns[name] for name in names), strict=True):
             stream.write(",".join(_cell(name, value) for name, value in zip(names, row, strict=True)) + "\n")
@@ -110,7 +110,7 @@ class SweepTable:
 SWEEPABLE = (*NONDIMENSIONAL, "seed")
 def _cell(name: str, value) -> str:
     """One cell of a table's CSV: the flag as true or false, counts as integers, numbers to 10 digits."""
-    if name == "converged":
+    if name in ("converged", "lift_off"):
         return str(bool(value)).lower()
     if name in ("iterations", "window_passes", "seed"):
         return str(int(value))
@@ -296,6 +296,7 @@ def sweep(
     columns["converged"] = outputs["converged"][rows]
     columns["iterations"] = outputs["iterations"][rows].astype(int)
     columns["window_passes"] = outputs["window_passes"][rows].astype(int)
+    columns["lift_off"] = outputs["lift_off"][rows]
     columns.update({name: outputs[name][rows] for effect in effects for name in effect_columns(effect)})
     columns.update({name: outputs[name][rows] for effect in fatigue for name in fatigue_columns(effect)})
     if "seed" in values:
@@ -383,6 +384,7 @@ def fatigue_columns(effect) -> tuple[str, str]:
 def _empty_outputs(count: int, effects=(), fatigue=()) -> dict[str, np.ndarray]:
     outputs = {name: np.empty(count) for name in ("std_error", "max_error", "iterations", "window_passes")}
     outputs["converged"] = np.zeros(count, dtype=bool)
+    outputs["lift_off"] = np.zeros(count, dtype=bool)  # a tyre left the road (or, in two-way contact, pulled)
     outputs.update({name: np.full(count, np.nan) for effect in effects for name in effect_columns(effect)})
     outputs.update({name: np.full(count, np.nan) for effect in fatigue for name in fatigue_columns(effect)})
     return outputs
@@ -411,6 +413,7 @@ def _solve_cases(cases, tol, max_iterations, progress, cancelled, effects=(), up
             outputs["converged"][chunk] = [solution.converged for solution in solved.solutions]
             outputs["iterations"][chunk] = [solution.iterations for solution in solved.solutions]
             outputs["window_passes"][chunk] = [solution.window_passes for solution in solved.solutions]
+            outputs["lift_off"][chunk] = solved.lift_off()
             results = solved.results() if asked else []
             for k, effect in enumerate(effects):
                 daf, peak, daf_max, daf_min = effect_columns(effect)

@@ -313,7 +313,7 @@ class TrafficLayout:
 MAX_GAPS = 1000
 
 
-PLATOON_ROWS = ("std_error", "max_error", "converged", "iterations", "window_passes")
+PLATOON_ROWS = ("std_error", "max_error", "converged", "iterations", "window_passes", "lift_off")
 GAPS_PER_TASK = 5  # with an executor: a task is a few gaps, so progress and cancel come often
 
 
@@ -356,7 +356,8 @@ def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(
     columns = {name: np.full(done, float(getattr(case, name))) for name in NONDIMENSIONAL}
     columns["gap_m"] = gaps[:done]
     columns.update({name: np.array([row[name] for row in done_rows], dtype=float) for name in names})
-    columns["converged"] = columns["converged"].astype(bool)
+    for name in ("converged", "lift_off"):
+        columns[name] = columns[name].astype(bool)
     for name in ("iterations", "window_passes"):
         columns[name] = columns[name].astype(np.int64)
     return SweepTable(columns, complete, len(gaps))

@@ -193,6 +193,10 @@ def format_monte_carlo(study) -> str:
             f"95 % {_percent(stats[name + '_p95'])}"
         )
     lines.append(f"σ_ε above {_percent(THRESHOLD)} in {100 * stats['fraction_important']:.0f} % of realisations")
+    contact = study.case.contact
+    lifted = ("a tyre leaves the road" if contact == "lift-off" else
+              "a wheel load goes negative (two-way contact: a real tyre would leave the road; try --contact lift-off)")
+    lines.append(f"Lift-off  {100 * stats['fraction_lift_off']:.0f} % of realisations: {lifted}")
     for label, row in study.daf_statistics().items():
         lines.append(f"DAF {label}: mean {row['mean']:.3f}; 5 % {row['p5']:.3f}, median {row['p50']:.3f}, "
                      f"95 % {row['p95']:.3f}")  # fmt: skip

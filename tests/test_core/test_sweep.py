@@ -78,7 +78,7 @@ def test_the_sweep_has_no_solver_of_its_own():
 
 def test_rows_follow_the_grid_and_hold_the_contract_columns():
     table = sweep({"gamma": [0.5, 1.0], "alpha": [0.1, 0.2]})
-    assert tuple(table.columns) == COLUMNS
+    assert tuple(table.columns) == (*COLUMNS, "lift_off")
     assert list(zip(table["alpha"], table["gamma"], strict=True)) == [(0.1, 0.5), (0.1, 1.0), (0.2, 0.5), (0.2, 1.0)]
     assert np.all(table["kappa"] == 0.32)
     stream = io.StringIO()
