@@ -39,6 +39,7 @@ from .inputs import (
     BRIDGE_KINDS,
     BUSY_DELAY_MS,
     CHOOSE,
+    CONTACT_CHOICES,
     LAST_GOOD,
     LIVE_DRAG_SECONDS,
     MODEL,
@@ -121,6 +122,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     tyre_patch = param.Number(default=0.0, bounds=(0.0, 1.0), label="Tyre-patch filter length (m, 0 = off)")
     approach = param.Number(default=0.0, bounds=(0.0, 1000.0), label="Rough approach before the entry (m)")
     realisations = param.Integer(default=20, bounds=(2, 500), label="Realisations (Monte Carlo)")
+    contact = param.Selector(default="two-way", objects=CONTACT_CHOICES, label="Tyre contact")
 
     platoon = param.Integer(default=1, bounds=(1, 6), label="Traffic: vehicles in a platoon (1–6)")
     gap_m = param.Number(default=10.0, bounds=(0.0, 200.0), step=1.0,
@@ -288,7 +290,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                 "modes_table": self._modes_table if self.bridge_kind == "file" else None,
                 "roughness": "none" if measured else self.roughness,
                 "measured_profile": self._profile_table if measured else None,
-                "approach": self.approach, "tyre_patch": self.tyre_patch}  # fmt: skip
+                "approach": self.approach, "tyre_patch": self.tyre_patch, "contact": self.contact}  # fmt: skip
 
     def _vehicle_fields(self) -> dict:
         """The Case fields of the vehicle picker: a library model, a published set, or the uploaded file."""
@@ -422,7 +424,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                 self._physical_problem.object = notice(f"Not applied: {reason}.", "danger")
                 raise ValueError(reason)
 
-    @param.depends("method", "tol", *TRAFFIC, watch=True)
+    @param.depends("method", "tol", "contact", *TRAFFIC, watch=True)
     def _solver_changed(self):
         if not self._syncing:
             self._link_note = ""

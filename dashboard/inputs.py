@@ -14,7 +14,8 @@ NONDIMENSIONAL = ("alpha", "gamma", "kappa", "zeta_v", "zeta_b", "bump")
 BRIDGE = ("span", "mass_per_length", "bridge_frequency")
 VEHICLE = ("vehicle_mass", "vehicle_frequency", "speed", "step_height")
 SOLVER = ("modes", "method", "tol")
-MODEL = ("vehicle_model", "bridge_kind", "span_lengths", "roughness", "seed", "tyre_patch", "approach")
+MODEL = ("vehicle_model", "bridge_kind", "span_lengths", "roughness", "seed", "tyre_patch", "approach", "contact")
+CONTACT_CHOICES = {"two-way (the paper's)": "two-way", "lift-off: a tyre may leave the road": "lift-off"}
 TRAFFIC = ("platoon", "gap_m", "braking", "meeting")
 # What a shared link carries, in the order it is applied: the model and bridge, then the case.
 URL_PARAMETERS = MODEL + TRAFFIC + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",

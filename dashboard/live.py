@@ -48,7 +48,16 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
             title = f"Loads on all {axles} axles of {vehicles} vehicles, a colour each: coupled solid, rigid dashed"
     colors = ([AXLE_COLORS[(number - 1) % len(AXLE_COLORS)] for number, _ in owners] if vehicles > 1
               else [AXLE_COLORS[i % len(AXLE_COLORS)] for i in range(axles)])  # fmt: skip
+    key = X_AXES[x_axis][0]
+    along = result.x / result.crossing.bridge.span
+    shown = [flight for flight in result.flights if every or flight[0] == index]
+    ends = [(start, end if np.isfinite(end) else float(result.t[-1])) for _, start, end in shown]
+    if key == "x_over_l":  # where the leading wheel is then
+        ends = [(float(np.interp(start, result.t, along)), float(np.interp(end, result.t, along)))
+                for start, end in ends]
+    top = float(np.max(result.load_coupled / static)) if ends else 0.0
     return {
+        "flights": {"left": [start for start, _ in ends], "right": [end for _, end in ends], "top": [top] * len(ends)},
         "axle_labels": [f"vehicle {number}, axle {own}" for number, own in owners],
         "axle_colors": colors,
         "x_axis": x_axis,
@@ -113,6 +122,7 @@ class CasePlots:
             "error": ColumnDataSource({"x": [], "error": []}),
             "loads": ColumnDataSource({"x": [], "initial": [], "coupled": []}),
             "axles": ColumnDataSource({"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}),
+            "flights": ColumnDataSource({"left": [], "right": [], "top": []}),
             "convergence": ColumnDataSource({"iteration": [], "residual": []}),
         }
         self._built: dict = {}
@@ -169,13 +179,15 @@ class CasePlots:
         source = self.sources["loads"]
         plot = _figure("Wheel load", "wheel load P / static load", 260, y_range=DataRange1d(range_padding=0.1))
         plot.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
+        flights = plot.quad(left="left", right="right", bottom=0, top="top", source=self.sources["flights"],
+                            fill_color="#ff7f0e", fill_alpha=0.18, line_alpha=0)  # fmt: skip
         initial = plot.line("x", "initial", source=source, color=COLORS["initial"], line_width=2.5)
         coupled = plot.line("x", "coupled", source=source, color=COLORS["coupled"], line_width=2.5)
         axles = self.sources["axles"]
         plot.multi_line("xs", "initial", source=axles, color="color", line_width=1.5, line_dash="dashed")
         every = plot.multi_line("xs", "coupled", source=axles, color="color", line_width=2.5)
         plot.add_tools(HoverTool(renderers=[every], tooltips=[("", "@axle")]))  # which vehicle's axle a line is
-        _legend(plot, [("initial (rigid road)", initial), ("coupled", coupled)])
+        _legend(plot, [("initial (rigid road)", initial), ("coupled", coupled), ("in the air", flights)])
         plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@coupled{0.000}"),
                                                                 ("initial", "@initial{0.000}")]))  # fmt: skip
         return plot
@@ -208,6 +220,7 @@ class CasePlots:
         else:
             self.sources["loads"].data = {"x": x, "initial": data["load_initial"], "coupled": data["load_coupled"]}
             self.sources["axles"].data = {"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}
+        self.sources["flights"].data = data["flights"]
         residuals = data["residuals"]
         self.sources["convergence"].data = {"iteration": np.arange(1, len(residuals) + 1), "residual": residuals}
         for name in self._built:
