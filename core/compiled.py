@@ -654,13 +654,13 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _friction_force(stroke, slip, limit, stick):
     """An elastic–perfectly plastic element's force: its spring k_stick (stroke − slip), at most ±F_c."""
     return min(max(stick * (stroke - slip), -limit), limit)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _slip_after(stroke, slip, limit, stick):
     """The element's slip after a step to ``stroke`` (return mapping): a sliding element's force stays at F_c."""
     trial = stick * (stroke - slip)
@@ -683,7 +683,7 @@ def friction_forces(strokes, limit, stick):
     return forces
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, out, raw):
     """Each tyre's load at time ``tau`` in sample interval k: ``raw`` the linear law P_s + k_t δ + c_t δ̇ (the
     surface held linearly between samples, with the steps met so far in ``offset``), ``out`` it clipped at 0
@@ -701,7 +701,7 @@ def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, li
         out[w] = max(raw[w], 0.0) if lift_off else raw[w]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
                    limits, stick, lift_off, loads, raw, force, acceleration):  # fmt: skip
     """q̈ = M⁻¹ (Aᵀ (P − P_s) − K q − C q̇ − Σ_j r_j F_j), F_j the friction elements' forces with slips ``z``."""
@@ -728,25 +728,23 @@ def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damp
         acceleration[d] = total
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits,
          stick, lift_off, work):  # fmt: skip
     """One classical Runge–Kutta step of the vehicle from time a to b (within sample interval k), in place."""
     dofs = q.shape[0]
     h = b - a
-    loads, raw, force = work[0], work[1], work[2]
-    q_stage, v_stage = work[3, :dofs], work[4, :dofs]
-    slopes_q, slopes_v = work[5 : 9, :dofs], work[9 : 13, :dofs]
-    weights = (0.0, 0.5, 0.5, 1.0)
+    loads, raw, force, q_stage, v_stage, slopes_q, slopes_v = work
     for stage in range(4):
+        weight = 0.0 if stage == 0 else (1.0 if stage == 3 else 0.5)
         for d in range(dofs):
             if stage == 0:
                 q_stage[d], v_stage[d] = q[d], v[d]
             else:
-                q_stage[d] = q[d] + weights[stage] * h * slopes_q[stage - 1, d]
-                v_stage[d] = v[d] + weights[stage] * h * slopes_v[stage - 1, d]
+                q_stage[d] = q[d] + weight * h * slopes_q[stage - 1, d]
+                v_stage[d] = v[d] + weight * h * slopes_v[stage - 1, d]
             slopes_q[stage, d] = v_stage[d]
-        _vehicle_slope(a + weights[stage] * h, k, t, u, u_rate, offset, q_stage, v_stage, z, m_inv, stiffness, damping,
+        _vehicle_slope(a + weight * h, k, t, u, u_rate, offset, q_stage, v_stage, z, m_inv, stiffness, damping,
                        contact, kt, ct, static, rows, limits, stick, lift_off, loads, raw, force,
                        slopes_v[stage])  # fmt: skip
     for d in range(dofs):
@@ -754,7 +752,7 @@ def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, cont
         v[d] += h / 6 * (slopes_v[0, d] + 2 * slopes_v[1, d] + 2 * slopes_v[2, d] + slopes_v[3, d])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
 def _step(w, rise, tau, k, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct, static, lift_off, loads, raw):
     """Wheel ``w`` meets a sudden ``rise`` of the road at ``tau``: its spring sees it at once, and its damper's
     impulse c_t·rise jolts the vehicle, when the tyre is on the road and the impulse pushes (or always, with
@@ -789,7 +787,8 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
     count, overflow = 0, False
     airborne = np.zeros(wheels, dtype=np.bool_)
     previous = np.empty(wheels)
-    work = np.empty((13, max(wheels, dofs)))
+    work = (np.empty(wheels), np.empty(wheels), np.empty(dofs), np.empty(dofs), np.empty(dofs), np.empty((4, dofs)),
+            np.empty((4, dofs)))  # fmt: skip
     now_loads, now_raw = np.empty(wheels), np.empty(wheels)
     event = 0
     while event < len(event_times) and event_times[event] <= t[0]:  # steps met at the start

@@ -29,8 +29,9 @@ import numpy as np
 from . import compiled
 from .coupling import CoupledSolution, iterate
 
-SUBSTEPS_PER_PERIOD = 64  # Runge–Kutta steps per period of the vehicle's fastest mode (stuck leaf springs too)
+SUBSTEPS_PER_PERIOD = 32  # Runge–Kutta steps per period of the vehicle's fastest mode (stuck leaf springs too)
 MAX_SUBSTEPS = 512
+MIN_SUBSTEPS = 2  # the kinks of lift-off and friction fall between samples: at least two steps to each
 MAX_FLIGHTS = 10_000
 
 
@@ -46,7 +47,7 @@ def substeps(vehicle, dt: float) -> int:
         rows, _, stick = vehicle.friction
         stiffness = stiffness + rows.T @ np.diag(stick) @ rows
     fastest = float(np.sqrt(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(vehicle.mass, stiffness))))))
-    return int(min(max(4, math.ceil(dt * fastest * SUBSTEPS_PER_PERIOD / (2 * math.pi))), MAX_SUBSTEPS))
+    return int(min(max(MIN_SUBSTEPS, math.ceil(dt * fastest * SUBSTEPS_PER_PERIOD / (2 * math.pi))), MAX_SUBSTEPS))
 
 
 class VehiclePass:
@@ -102,13 +103,15 @@ class _NonlinearGrid:
         return self._pass(deflection[0], deflection_rate[0])[None]
 
 
-def solve(grid, tol: float, max_iterations: int) -> tuple[np.ndarray, CoupledSolution, tuple]:
+def solve(grid, tol: float, max_iterations: int, guess=None) -> tuple[np.ndarray, CoupledSolution, tuple]:
     """The nonlinear vehicle's initial loads (on the undeflected road), its coupled solution and the
-    coupled run's flights, for a grid of one crossing."""
+    coupled run's flights, for a grid of one crossing. The iteration starts from the bridge's response to
+    ``guess`` (W, n), wheel loads near the answer (the two-way solution's, clipped at 0), else to the initial
+    loads."""
     vehicle_pass = VehiclePass(grid)
     nonlinear = _NonlinearGrid(grid, vehicle_pass)
     initial = nonlinear.initial_loads
-    start = grid.bridge_response(initial)
+    start = grid.bridge_response(initial if guess is None else np.maximum(guess, 0.0)[None])
     solution = iterate(nonlinear, tol, max_iterations, "anderson", start)[0]
     how = "nonlinear vehicle: the paper's averaging with Anderson acceleration"
     if not solution.converged:

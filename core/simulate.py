@@ -147,8 +147,9 @@ def solve_crossings(
         if not crossing.nonlinear or linear and not (nonlinear.pulls(grid.initial_loads[i])
                                                      or nonlinear.pulls(solutions[i].loads)):  # fmt: skip
             continue  # two-way contact never pulls here: the same equations, the same answer
+        two_way = solutions[i].loads  # the iteration starts from it, clipped at 0
         grid.initial_loads[i], solutions[i], flights[i] = nonlinear.solve(grid.take(np.array([i])), tol,
-                                                                          max_iterations)  # fmt: skip
+                                                                          max_iterations, two_way)  # fmt: skip
         states["initial"] = grid.modal_states(grid.initial_loads)
     y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     loads = {"constant_force": static_loads, "initial": grid.initial_loads}
