@@ -144,3 +144,28 @@ def test_the_command_line_reports_the_flights(tmp_path):
         refused = subprocess.run([sys.executable, "-m", "dashboard", "run", *bad], capture_output=True, text=True,
                                  cwd=ROOT, timeout=120)  # fmt: skip
         assert refused.returncode == 2 and words in refused.stderr, refused.stderr
+
+
+def test_a_scenario_carries_its_contact_and_refuses_another():
+    from core.scenario import scenario_from_dict
+
+    case = Case(bump=5.0, contact="lift-off")
+    data = json.loads(json.dumps(case.scenario().to_dict()))
+    assert data["contact"] == "lift-off" and scenario_from_dict(data).case() == case
+    assert "contact" not in Case().scenario().to_dict()  # the paper's, said by saying nothing
+    data["contact"] = "sticky"
+    with pytest.raises(ValueError, match="contact = 'sticky' is not recognised; expected one of 'two-way', 'lift-off'"):
+        scenario_from_dict(data)
+
+
+def test_a_braking_platoon_over_a_step_flies_and_lands_wheel_by_wheel():
+    from core.traffic import platoon
+
+    case = Case(vehicle="two-axle", contact="lift-off").with_own_vehicle()
+    case = case.replace(bump=0.1 / case.crossing().static_deflection)  # a 100 mm joint
+    result = simulate(case, traffic=platoon(case, 2, 5.0, -3.0), tol=1e-8)
+    assert result.converged and result.flights
+    assert {wheel for wheel, _, _ in result.flights} <= set(range(4)) and result.load_coupled.min() == 0
+    for wheel, start, end in result.flights:
+        airborne = (result.t > start + 1e-3) & (result.t < end - 1e-3)
+        assert np.all(result.load_coupled[wheel][airborne] == 0)
