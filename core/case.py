@@ -43,6 +43,8 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
+from .beam import BeamAsBuilt
+from .beam import describe as describe_beam
 from .bridge import MAX_MODE_DAMPING, ModalBridge
 from .crossing import CONTACTS, Crossing
 from .modes_file import ModeTable
@@ -117,6 +119,7 @@ class Case:
     mode_damping: tuple[float, ...] | None = None
     rayleigh: tuple[float, float] | None = None
     contact: str = "two-way"
+    as_built: BeamAsBuilt | None = None
 
     def __post_init__(self):
         table = self.modes_table
@@ -145,6 +148,22 @@ class Case:
             check_choice("vehicle", self.vehicle, tuple(VEHICLES))
         check_choice("roughness", self.roughness, ROUGHNESS)
         check_choice("contact", self.contact, CONTACTS)
+        if self.as_built is not None:
+            if not isinstance(self.as_built, BeamAsBuilt):
+                raise ValueError(f"as_built = {self.as_built!r} is not a BeamAsBuilt (see core.beam)")
+            if self.modes_table is not None:
+                raise ValueError("a modes file gives the bridge's own modes: drop the supports and segments")
+            ends = self.span * np.concatenate([[0.0], np.cumsum(self.spans)])
+            self.as_built.check(ends)
+            elastic = {s.x for s in self.as_built.supports if s.vertical_stiffness is not None}
+            for height, where, name in ((self.bump, 0.0, "the step at entry"), (self.exit_step, self.span,
+                                                                                 "the exit joint")):  # fmt: skip
+                if height and any(abs(x - where) <= 1e-6 * self.span for x in elastic):
+                    raise ValueError(f"{name} is over an elastic bearing, where the tyre damper's impulse would load "
+                                     "the bridge itself, which is not modelled yet: make that bearing rigid or drop "
+                                     "the step")  # fmt: skip
+            if self.as_built.uniform_and_pinned:
+                object.__setattr__(self, "as_built", None)  # the reference beam itself
         spans = tuple(self.spans) if isinstance(self.spans, (tuple, list)) else (self.spans,)
         if not 1 <= len(spans) <= MAX_SPANS:
             raise ValueError(f"spans = {spans!r} must list 1 to {MAX_SPANS} relative span lengths")
@@ -373,6 +392,8 @@ class Case:
         notes = []
         if self.contact != "two-way":
             notes.append("tyres may leave the road (lift-off contact)")
+        if self.as_built is not None:
+            notes.append(f"the bridge is a beam as built ({describe_beam(self.as_built)})")
         if self.vehicle_file is not None:
             notes.append(f"the vehicle is {self.vehicle_file.name} (from {self.vehicle_file.label}), not the paper's "
                          "sprung mass")  # fmt: skip
@@ -421,7 +442,11 @@ class Case:
     def _bridge(self) -> ModalBridge:
         if self.modes_table is not None:
             return self.modes_table.bridge(self.zeta_b)
-        beam = _beam(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
+        if self.as_built is not None:
+            beam = _beam_as_built(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b,
+                                  self.modes, self.as_built)  # fmt: skip
+        else:
+            beam = _beam(self.spans, self.span, self.mass_per_length, self.omega_1, self.zeta_b, self.modes)
         ratios = self.bridge_damping(beam.frequencies)
         return beam if ratios is None else _damped(beam, ratios)
 
@@ -437,7 +462,7 @@ class Case:
             roughness=self.roughness, seed=self.seed, tyre_patch_m=self.tyre_patch, approach_m=self.approach,
             measured_profile=self.measured_profile, gravity_m_per_s2=self.gravity,
             response_point_m=self.response_point, exit_step_height_m=self.exit_step,
-            mode_damping=self.mode_damping, rayleigh=self.rayleigh, contact=self.contact,
+            mode_damping=self.mode_damping, rayleigh=self.rayleigh, contact=self.contact, as_built=self.as_built,
         )  # fmt: skip
 
     def with_own_vehicle(self) -> Case:
@@ -515,6 +540,13 @@ def _library_vehicle(kind: str, gravity: float, mass: float, omega_v: float, zet
 def _damped(beam: ModalBridge, ratios: tuple[float, ...]) -> ModalBridge:
     """``beam`` with its modes' damping ratios ``ratios``; kept, as the beams are (the shapes are shared)."""
     return dataclasses.replace(beam, damping=np.array(ratios, dtype=float))
+
+
+@lru_cache(maxsize=64)
+def _beam_as_built(spans: tuple[float, ...], span: float, mass_per_length: float, omega_1: float, zeta_b: float,
+                   modes: int, built: BeamAsBuilt) -> ModalBridge:  # fmt: skip
+    """A beam as built; kept, as a study's cases mostly share it (a sweep over speed never rebuilds it)."""
+    return ModalBridge.as_built([span * share for share in spans], mass_per_length, omega_1, zeta_b, modes, built)
 
 
 @lru_cache(maxsize=256)

@@ -98,9 +98,10 @@ class Effect:
                              f"{bridge.span:g} m")  # fmt: skip
         statics = bridge.statics
         if statics is None and self.kind in ("moment", "shear", "reaction"):
+            source = "is a beam as built" if "as built" in bridge.name else "comes from a modes file"
             raise ValueError(
-                f"effect {self.label}: the bridge ({bridge.name}) comes from a modes file and has no stiffness "
-                f"model, so its {self.kind} cannot be computed; deflection and acceleration can"
+                f"effect {self.label}: the bridge ({bridge.name}) {source} and has no exact static influence "
+                f"lines here, so its {self.kind} cannot be computed; deflection and acceleration can"
             )
         if self.kind == "reaction" and statics.support_index(self.x) is None:
             raise ValueError(f"effect {self.label}: x = {self.x:g} m is not a support; the supports are at "

@@ -278,6 +278,9 @@ class Result:
             "lift_off": self.lift_off,
             "contact": self.contact,
             "flights": self.flight_summary(),
+            "bridge_modes": [{"mode": n + 1, "frequency_hz": float(omega) / (2 * np.pi), "damping": float(zeta)}
+                             for n, (omega, zeta) in enumerate(zip(self.crossing.bridge.frequencies,
+                                                                   self.crossing.bridge.damping, strict=True))],
             "guideline": None
             if self.guideline is None
             else {

@@ -154,6 +154,7 @@ class Scenario:
     mode_damping: tuple[float, ...] | None = None
     rayleigh: tuple[float, float] | None = None
     contact: str = "two-way"
+    as_built: object = None  # core.beam.BeamAsBuilt: the bridge's bearings and segments
 
     def with_traffic(self, traffic) -> Scenario:
         """This scenario with ``traffic`` (a :class:`core.traffic.Traffic` of copies of this scenario's vehicle,
@@ -187,7 +188,8 @@ class Scenario:
                   "tyre_patch": self.tyre_patch_m, "approach": self.approach_m, "modes_table": self.modes_table,
                   "measured_profile": self.measured_profile, "vehicle_file": self.vehicle_file,
                   "response_point": self.response_point_m, "exit_step": self.exit_step_height_m,
-                  "mode_damping": self.mode_damping, "rayleigh": self.rayleigh, "contact": self.contact}  # fmt: skip
+                  "mode_damping": self.mode_damping, "rayleigh": self.rayleigh, "contact": self.contact,
+                  "as_built": self.as_built}  # fmt: skip
         if len(self.spans_m) > 1:
             beyond["spans"] = tuple(self.spans_m)
         return Case.from_physical(
@@ -224,6 +226,15 @@ class Scenario:
             bridge["spans_m"] = list(self.spans_m)
         if self.modes_table is not None:
             bridge["modes_file"] = _modes_dict(self.modes_table)
+        if self.as_built is not None:
+            if self.as_built.supports:
+                bridge["supports"] = [{"x_m": s.x, "rotational_stiffness_N_m_per_rad": s.rotational_stiffness,
+                                       **({} if s.vertical_stiffness is None else
+                                          {"vertical_stiffness_N_per_m": s.vertical_stiffness})}
+                                      for s in self.as_built.supports]  # fmt: skip
+            if self.as_built.segments:
+                bridge["segments"] = [{"from_m": s.start, "to_m": s.stop, "EI_factor": s.stiffness_factor,
+                                       "mass_factor": s.mass_factor} for s in self.as_built.segments]  # fmt: skip
         vehicle = {"model": self.vehicle, "mass_kg": self.vehicle_mass_kg,
                    "bounce_frequency_hz": self.vehicle_frequency_hz,
                    "bounce_damping": self.vehicle_damping}  # fmt: skip
@@ -266,7 +277,11 @@ TRAFFIC_KEYS = ("vehicle", "front_axle_m", "speed_m_per_s", "acceleration_m_per_
 MAX_TRAFFIC = 20
 METHODS = ("iterative", "monolithic")
 BRIDGE_KEYS = ("span_m", "spans_m", "mass_per_length_kg_per_m", "first_frequency_hz", "damping", "modes",
-               "modes_file")  # fmt: skip
+               "modes_file", "EI_N_m2", "supports", "segments", "damage")  # fmt: skip
+SUPPORT_KEYS = ("x_m", "vertical_stiffness_N_per_m", "rotational_stiffness_N_m_per_rad")
+SEGMENT_KEYS = ("from_m", "to_m", "EI_factor", "mass_factor")
+DAMAGE_KEYS = ("from_m", "to_m", "stiffness_loss")
+MAX_PIECES = 50
 VEHICLE_KEYS = ("model", "mass_kg", "bounce_frequency_hz", "bounce_damping", "file")
 ROAD_KEYS = ("step_height_m", "exit_step_height_m", "roughness", "seed", "tyre_patch_m", "approach_m", "profile")
 PROFILE_KEYS = ("x_m", "height_m", "name")
@@ -297,6 +312,7 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
                 "speed_m_per_s": max(first.speed_m_per_s, 0.01)}  # fmt: skip
     bridge, vehicle, road = (_section(label, data, name) for name in ("bridge", "vehicle", "road"))
     known_keys(label, "bridge.", bridge, BRIDGE_KEYS)
+    bridge = _first_frequency(label, bridge)
     known_keys(label, "vehicle.", vehicle, VEHICLE_KEYS)
     known_keys(label, "road.", road, ROAD_KEYS)
     modes_table = None
@@ -342,7 +358,73 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
         traffic=traffic,
         duration_s=_number(label, "", data, "duration_s", None),
         contact=check_choice(f"{label}: contact", _text(label, "contact", data, "contact", "two-way"), CONTACTS),
+        as_built=_as_built(label, bridge),
     )
+
+
+def _first_frequency(label: str, bridge: dict) -> dict:
+    """``bridge`` with its first_frequency_hz, from EI_N_m2 when that is given instead (the uniform pinned
+    reference beam's first frequency for that EI); both are refused unless they agree."""
+    if "EI_N_m2" not in bridge:
+        return bridge
+    from .bridge import ModalBridge
+
+    rigidity = _number(label, "bridge.", bridge, "EI_N_m2")
+    check_number(f"{label}: bridge.EI_N_m2", rigidity, 0, low_open=True)
+    spans = bridge.get("spans_m") or [_number(label, "bridge.", bridge, "span_m")]
+    mass = _number(label, "bridge.", bridge, "mass_per_length_kg_per_m")
+    check_number(f"{label}: bridge.mass_per_length_kg_per_m", mass, 0, low_open=True)
+    spans = _numbers(label, "bridge.spans_m", spans, 10)
+    if len(spans) == 1:  # the pinned span's closed form, ω₁ = (π/L)² √(EI/m)
+        frequency = (math.pi / spans[0]) ** 2 * math.sqrt(rigidity / mass) / (2 * math.pi)
+    else:  # the continuous beam's, from its model at ω₁ = 1 (ω ∝ √EI)
+        unit = ModalBridge.continuous(spans, mass, 1.0, 0.0, 1).statics
+        frequency = math.sqrt(rigidity / unit.flexural_rigidity) / (2 * math.pi)
+    if "first_frequency_hz" in bridge:
+        given = _number(label, "bridge.", bridge, "first_frequency_hz")
+        if not math.isclose(given, frequency, rel_tol=1e-6):
+            raise ValueError(f"{label}: bridge.EI_N_m2 = {rigidity:g} gives the reference beam a first frequency "
+                             f"of {frequency:.6g} Hz, not bridge.first_frequency_hz = {given:g}; give one of them")
+    return {**bridge, "first_frequency_hz": frequency}
+
+
+def _as_built(label: str, bridge: dict):
+    """The bridge's supports, segments and damage (:class:`core.beam.BeamAsBuilt`), or None."""
+    from .beam import BeamAsBuilt, Segment, Support, damage
+
+    pieces = {}
+    for key, keys in (("supports", SUPPORT_KEYS), ("segments", SEGMENT_KEYS), ("damage", DAMAGE_KEYS)):
+        entries = bridge.get(key)
+        if entries is None:
+            pieces[key] = []
+            continue
+        if not isinstance(entries, list) or len(entries) > MAX_PIECES:
+            raise ValueError(f"{label}: bridge.{key} must be a list of at most {MAX_PIECES} objects")
+        for i, entry in enumerate(entries):
+            if not isinstance(entry, dict):
+                raise ValueError(f"{label}: bridge.{key}[{i}] must be an object with {', '.join(keys)}")
+            known_keys(label, f"bridge.{key}[{i}].", entry, keys)
+        pieces[key] = entries
+    if not any(pieces.values()):
+        return None
+    try:
+        supports = tuple(Support(_number(label, f"bridge.supports[{i}].", e, "x_m"),
+                                 _number(label, f"bridge.supports[{i}].", e, "vertical_stiffness_N_per_m", None),
+                                 _number(label, f"bridge.supports[{i}].", e, "rotational_stiffness_N_m_per_rad", 0.0))
+                         for i, e in enumerate(pieces["supports"]))  # fmt: skip
+        segments = tuple(Segment(_number(label, f"bridge.segments[{i}].", e, "from_m"),
+                                 _number(label, f"bridge.segments[{i}].", e, "to_m"),
+                                 _number(label, f"bridge.segments[{i}].", e, "EI_factor", 1.0),
+                                 _number(label, f"bridge.segments[{i}].", e, "mass_factor", 1.0))
+                         for i, e in enumerate(pieces["segments"]))  # fmt: skip
+        segments += tuple(damage(_number(label, f"bridge.damage[{i}].", e, "from_m"),
+                                 _number(label, f"bridge.damage[{i}].", e, "to_m"),
+                                 _number(label, f"bridge.damage[{i}].", e, "stiffness_loss"))
+                          for i, e in enumerate(pieces["damage"]))  # fmt: skip
+    except ValueError as error:
+        text = str(error)
+        raise ValueError(text if text.startswith(label) else f"{label}: bridge: {text}") from None
+    return BeamAsBuilt(supports, segments)
 
 
 RAYLEIGH_KEYS = ("rayleigh_alpha_per_s", "rayleigh_beta_s")

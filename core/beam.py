@@ -1,0 +1,183 @@
+"""Beams as built: elastic bearings and a section that varies along the deck (haunches, a heavier deck, damage).
+
+A :class:`BeamAsBuilt` says how a uniform Euler–Bernoulli beam on pinned supports (the reference, whose first
+frequency sets EI; :meth:`core.bridge.ModalBridge.continuous`) differs from the bridge as built:
+
+- ``supports``: a bearing at a span end may be elastic, with a vertical stiffness (N/m; None for rigid) and a
+  rotational one (N·m/rad; 0 for a pin);
+- ``segments``: over a stretch, EI and the mass per length are scaled (a haunch, a heavier deck; a damaged zone
+  is a segment whose EI factor is 1 − its stiffness loss).
+
+Its modes come from a finite-element model of that beam (:func:`beam_modes`: Hermite cubic elements, at least
+ELEMENTS_PER_SPAN per span and 8 per half-wave of the highest mode, with nodes at every segment's ends), so its
+frequencies follow from the model: they are reported, not input.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from .validation import check_number
+
+ELEMENTS_PER_SPAN = 40
+MAX_SUPPORT_STIFFNESS = 1e14  # N/m and N·m/rad: stiffer is rigid, and only spoils the conditioning
+
+
+@dataclass(frozen=True)
+class Support:
+    """A bearing at x (m, a span end): vertical stiffness (N/m; None for rigid), rotational (N·m/rad; 0 a pin)."""
+
+    x: float
+    vertical_stiffness: float | None = None
+    rotational_stiffness: float = 0.0
+
+    def __post_init__(self):
+        check_number("supports x_m", self.x, 0)
+        if self.vertical_stiffness is not None:
+            check_number("vertical_stiffness_N_per_m", self.vertical_stiffness, 0, MAX_SUPPORT_STIFFNESS,
+                         low_open=True)  # fmt: skip
+        check_number("rotational_stiffness_N_m_per_rad", self.rotational_stiffness, 0, MAX_SUPPORT_STIFFNESS)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """From ``start`` to ``stop`` (m from the entry), EI scaled by ``stiffness_factor`` and m by ``mass_factor``."""
+
+    start: float
+    stop: float
+    stiffness_factor: float = 1.0
+    mass_factor: float = 1.0
+
+    def __post_init__(self):
+        check_number("segment from_m", self.start, 0)
+        check_number("segment to_m", self.stop, self.start, low_open=True)
+        check_number("EI_factor", self.stiffness_factor, 0, 100, low_open=True)
+        check_number("mass_factor", self.mass_factor, 0, 100, low_open=True)
+
+
+@dataclass(frozen=True)
+class BeamAsBuilt:
+    """How the bridge as built differs from the uniform pinned reference beam (hashable: a case holding it
+    caches)."""
+
+    supports: tuple[Support, ...] = ()
+    segments: tuple[Segment, ...] = ()
+
+    def check(self, span_ends: np.ndarray) -> None:
+        """Each bearing at a span end, one each; segments on the deck, not overlapping; something holds it up."""
+        length = float(span_ends[-1])
+        seen = set()
+        for i, support in enumerate(self.supports):
+            gaps = np.abs(span_ends - support.x)
+            where = int(np.argmin(gaps))
+            if gaps[where] > 1e-6 * length:
+                raise ValueError(f"supports[{i}].x_m = {support.x:g} is not at a span end; the span ends are at "
+                                 f"{', '.join(f'{s:g}' for s in span_ends)} m")  # fmt: skip
+            if where in seen:
+                raise ValueError(f"supports[{i}].x_m = {support.x:g}: that span end has a support already")
+            seen.add(where)
+        for i, segment in enumerate(self.segments):
+            if segment.stop > length * (1 + 1e-12):
+                raise ValueError(f"segments[{i}] (from {segment.start:g} to {segment.stop:g} m) leaves the bridge, "
+                                 f"which is {length:g} m long")  # fmt: skip
+        ordered = sorted(range(len(self.segments)), key=lambda i: self.segments[i].start)
+        for before, after in zip(ordered, ordered[1:]):  # noqa: B905
+            first, second = self.segments[before], self.segments[after]
+            if second.start < first.stop:
+                raise ValueError(f"segments[{before}] (from {first.start:g} to {first.stop:g} m) and "
+                                 f"segments[{after}] (from {second.start:g} to {second.stop:g} m) overlap")  # fmt: skip
+
+    @property
+    def uniform_and_pinned(self) -> bool:
+        """The reference beam itself: rigid pins, no segments."""
+        return not self.segments and all(s.vertical_stiffness is None and s.rotational_stiffness == 0
+                                         for s in self.supports)  # fmt: skip
+
+    def support_at(self, x: float, length: float) -> Support:
+        for support in self.supports:
+            if abs(support.x - x) <= 1e-6 * length:
+                return support
+        return Support(x)  # a rigid pin, as the reference has
+
+    def factors(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """EI and mass factors at each of ``x``."""
+        stiffness, mass = np.ones_like(x), np.ones_like(x)
+        for segment in self.segments:
+            inside = (x >= segment.start) & (x <= segment.stop)
+            stiffness = np.where(inside, stiffness * segment.stiffness_factor, stiffness)
+            mass = np.where(inside, mass * segment.mass_factor, mass)
+        return stiffness, mass
+
+
+def beam_modes(span_ends: np.ndarray, rigidity: float, mass_per_length: float, modes: int, built: BeamAsBuilt):
+    """Nodes, frequencies (rad/s), nodal [w, θ] shapes (modes, nodes, 2; largest |w| 1) and modal masses of the
+    beam as built, by Hermite finite elements; raises ValueError for a beam nothing holds up."""
+    spans = np.diff(span_ends)
+    per_span = max(ELEMENTS_PER_SPAN, 8 * -(-modes // len(spans)))
+    edges = [span_ends[0], *span_ends[1:]]
+    pieces = [np.linspace(start, stop, per_span + 1)[1:] for start, stop in zip(edges[:-1], edges[1:], strict=True)]
+    breaks = [value for segment in built.segments for value in (segment.start, segment.stop)]
+    nodes = np.unique(np.round(np.concatenate([[span_ends[0]], *pieces, breaks]), 9))
+    nodes = nodes[np.concatenate([[True], np.diff(nodes) > 1e-6 * span_ends[-1]])]
+    lengths = np.diff(nodes)
+    stiffness_factor, mass_factor = built.factors(nodes[:-1] + lengths / 2)
+    size = 2 * len(nodes)
+    stiffness, mass = np.zeros((size, size)), np.zeros((size, size))
+    for e, h in enumerate(lengths):
+        k = np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+                      [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]]) / h**3  # fmt: skip
+        m = h / 420 * np.array([
+            [156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+            [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
+        ])  # fmt: skip
+        dofs = slice(2 * e, 2 * e + 4)
+        stiffness[dofs, dofs] += rigidity * stiffness_factor[e] * k
+        mass[dofs, dofs] += mass_per_length * mass_factor[e] * m
+    fixed = []
+    for x in span_ends:
+        node = int(np.argmin(np.abs(nodes - x)))
+        support = built.support_at(float(x), float(span_ends[-1]))
+        if support.vertical_stiffness is None:
+            fixed.append(2 * node)
+        else:
+            stiffness[2 * node, 2 * node] += support.vertical_stiffness
+        stiffness[2 * node + 1, 2 * node + 1] += support.rotational_stiffness
+    free = np.setdiff1d(np.arange(size), fixed)
+    try:
+        squared, vectors = linalg.eigh(stiffness[np.ix_(free, free)], mass[np.ix_(free, free)],
+                                       subset_by_index=[0, modes - 1])  # fmt: skip
+    except linalg.LinAlgError as error:
+        raise ValueError(f"the beam's modes cannot be found: {error}") from None
+    if squared[0] <= 1e-9 * squared[-1] or squared[0] <= 0:
+        raise ValueError("the beam is a mechanism: no support resists its vertical movement (give a rigid "
+                         "support or a vertical_stiffness_N_per_m at two span ends)")  # fmt: skip
+    full = np.zeros((size, modes))
+    full[free] = vectors
+    nodal = full.T.reshape(modes, len(nodes), 2)
+    peaks = np.argmax(np.abs(nodal[:, :, 0]), axis=1)
+    scale = 1 / nodal[np.arange(modes), peaks, 0]  # the largest |w| is +1
+    nodal = nodal * scale[:, None, None]
+    masses = np.einsum("im,ij,jm->m", full * scale, mass, full * scale)
+    return nodes, np.sqrt(squared), nodal, masses
+
+
+def damage(start: float, stop: float, stiffness_loss: float) -> Segment:
+    """A damaged zone, as an engineer says it: EI lost by ``stiffness_loss`` (a fraction, 0 to below 1)."""
+    check_number("stiffness_loss", stiffness_loss, 0, 1, high_open=True)
+    return Segment(start, stop, 1.0 - stiffness_loss, 1.0)
+
+
+def describe(built: BeamAsBuilt) -> str:
+    """The beam as built, in words."""
+    parts = []
+    for support in built.supports:
+        if support.vertical_stiffness is not None or support.rotational_stiffness:
+            vertical = "rigid" if support.vertical_stiffness is None else f"{support.vertical_stiffness:.3g} N/m"
+            parts.append(f"a bearing at {support.x:g} m ({vertical}, {support.rotational_stiffness:.3g} N·m/rad)")
+    for segment in built.segments:
+        parts.append(f"EI ×{segment.stiffness_factor:g}, m ×{segment.mass_factor:g} from {segment.start:g} to "
+                     f"{segment.stop:g} m")  # fmt: skip
+    return "; ".join(parts) if parts else "as the reference"

@@ -1,0 +1,127 @@
+"""Beams as built (issue 26, its first part): elastic bearings and segments, by finite elements."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import integrate, optimize
+
+from core import simulate
+from core.beam import BeamAsBuilt, Segment, Support, damage
+from core.bridge import ModalBridge
+from core.case import Case
+from core.scenario import scenario_from_dict
+
+ROOT = Path(__file__).resolve().parents[2]
+LENGTH, MASS, OMEGA = 40.0, 12_000.0, 20.0
+RIGIDITY = MASS * OMEGA**2 * LENGTH**4 / np.pi**4
+
+
+def test_the_reference_beam_gives_todays_numbers():
+    plain = Case(alpha=0.15, bump=1.0)
+    pinned = plain.replace(as_built=BeamAsBuilt(supports=(Support(0.0), Support(LENGTH))))
+    assert pinned.as_built is None  # rigid pins and no segments: the reference itself
+    assert simulate(pinned).std_error == simulate(plain).std_error
+
+
+def test_stiff_bearings_approach_the_pins_and_soft_ones_a_rigid_body_on_springs():
+    pins = ModalBridge.simply_supported(LENGTH, MASS, OMEGA, 0.02, 3).frequencies
+    bearings = BeamAsBuilt((Support(0.0, 1e13), Support(LENGTH, 1e13)))
+    stiff = ModalBridge.as_built([LENGTH], MASS, OMEGA, 0.02, 3, bearings)
+    np.testing.assert_allclose(stiff.frequencies, pins, rtol=5e-5)  # 1e13 N/m is 1e5 times the beam's 48EI/L³
+    k = 1e4  # soft: the beam bounces and pitches as a rigid body on its two springs
+    soft = ModalBridge.as_built([LENGTH], MASS, OMEGA, 0.02, 2, BeamAsBuilt((Support(0.0, k), Support(LENGTH, k))))
+    total = MASS * LENGTH
+    bounce, pitch = np.sqrt(2 * k / total), np.sqrt(2 * k * (LENGTH / 2) ** 2 / (total * LENGTH**2 / 12))
+    np.testing.assert_allclose(soft.frequencies, [bounce, pitch], rtol=1e-4)
+
+
+def _stepped_frequency(start: float, stop: float, factor: float) -> float:
+    """The first frequency of a pinned beam whose EI is scaled by ``factor`` over [start, stop], by shooting
+    the beam's equation w'''' = (m ω²/EI(x)) w (EI·w'' continuous, w' and w continuous) with solve_ivp."""
+
+    def ends(omega):
+        def rhs(x, y, rigidity):
+            w, slope, moment, shear = y  # moment = EI w'', shear = (EI w'')'
+            return [slope, moment / rigidity, shear, MASS * omega**2 * w]
+
+        def shoot(initial):
+            pieces = [(0.0, start, 1.0), (start, stop, factor), (stop, LENGTH, 1.0)]  # each its own EI, ends too
+            y = np.array(initial, dtype=float)
+            for a, b, scale in pieces:
+                y = integrate.solve_ivp(rhs, (a, b), y, args=(RIGIDITY * scale,), rtol=1e-12, atol=1e-14,
+                                        method="DOP853").y[:, -1]  # fmt: skip
+            return y
+
+        first, second = shoot([0, 1, 0, 0]), shoot([0, 0, 0, 1])  # w(0) = M(0) = 0
+        return first[0] * second[2] - first[2] * second[0]  # w(L) = M(L) = 0 has a solution
+
+    return optimize.brentq(ends, 0.8 * OMEGA, 1.05 * OMEGA, xtol=1e-12)
+
+
+def test_a_stepped_beams_first_frequency_agrees_with_an_independent_shooting_solution():
+    built = BeamAsBuilt(segments=(damage(19.0, 21.0, 0.5),))
+    model = ModalBridge.as_built([LENGTH], MASS, OMEGA, 0.02, 3, built)
+    assert model.frequencies[0] == pytest.approx(_stepped_frequency(19.0, 21.0, 0.5), rel=1e-6)
+    assert model.frequencies[0] < OMEGA  # damage lowers it
+    heavier = ModalBridge.as_built([LENGTH], MASS, OMEGA, 0.02, 3, BeamAsBuilt(segments=(Segment(0, 40, 1, 2),)))
+    assert heavier.frequencies[0] == pytest.approx(OMEGA / np.sqrt(2), rel=1e-6)  # twice the mass everywhere
+
+
+@pytest.mark.parametrize(("bridge", "words"), [
+    ({"supports": [{"x_m": 13}]}, "supports[0].x_m = 13 is not at a span end"),
+    ({"supports": [{"x_m": 0, "vertical_stiffness_N_per_m": -5}]}, "vertical_stiffness_N_per_m = -5 is out of range"),
+    ({"supports": [{"x_m": 0, "vertical_stiffness_N_per_m": "stiff"}]}, "_N_per_m = 'stiff' is not a"),
+    ({"segments": [{"from_m": 10, "to_m": 50, "EI_factor": 2}]}, "segments[0] (from 10 to 50 m) leaves the bridge"),
+    ({"segments": [{"from_m": 10, "to_m": 20}, {"from_m": 15, "to_m": 25}]}, "overlap"),
+    ({"segments": [{"from_m": 10, "to_m": 20, "EI_factor": 0}]}, "EI_factor = 0 is out of range"),
+    ({"damage": [{"from_m": 10, "to_m": 11, "stiffness_loss": 1.2}]}, "stiffness_loss = 1.2 is out of range"),
+    ({"supports": [{"x_m": 0, "vertical_stiffness_N_per_m": 1e6}, {"x_m": 40, "vertical_stiffness_N_per_m": 1e6}],
+      "modes": 3, "EI_N_m2": 1.0}, "first_frequency_hz"),
+    ({"segments": [{"from_m": 10, "to_m": 20, "stiffness": 2}]}, "unknown key bridge.segments[0].stiffness"),
+], ids=["support-off-end", "negative", "text", "leaves", "overlap", "zero-factor", "loss", "ei-and-frequency",
+        "misspelt"])  # fmt: skip
+def test_a_bad_beam_is_one_line_naming_the_entry(tmp_path, bridge, words):
+    data = Case().scenario().to_dict()
+    data["bridge"].update(bridge)
+    path = tmp_path / "beam.json"
+    path.write_text(json.dumps(data))
+    done = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path)], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)  # fmt: skip
+    assert done.returncode == 2 and words in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+
+
+def test_a_beam_nothing_holds_up_and_a_step_over_a_bearing_are_refused():
+    with pytest.raises(ValueError, match="vertical_stiffness_N_per_m = 0 is out of range"):
+        Support(0.0, 0.0)  # a bearing that holds nothing up: every span end is held, rigidly or by a spring
+    with pytest.raises(ValueError, match="the step at entry is over an elastic bearing"):
+        Case(bump=1.0, as_built=BeamAsBuilt((Support(0.0, 2e8), Support(LENGTH, 2e8))))
+
+
+def test_a_scenario_of_a_span_on_bearings_runs_and_reports_its_modes(tmp_path):
+    data = Case().scenario().to_dict()
+    del data["bridge"]["first_frequency_hz"]
+    data["bridge"].update({"EI_N_m2": RIGIDITY, "modes": 5,
+                           "supports": [{"x_m": 0, "vertical_stiffness_N_per_m": 2e8},
+                                        {"x_m": 40, "vertical_stiffness_N_per_m": 2e8}],
+                           "damage": [{"from_m": 19.5, "to_m": 20.5, "stiffness_loss": 0.5}]})  # fmt: skip
+    path = tmp_path / "bearings.json"
+    path.write_text(json.dumps(data))
+    done = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path), "--json",
+                           "--effect", "deflection@20"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    scenario = scenario_from_dict(data)
+    bridge = scenario.case().bridge()
+    assert [mode["frequency_hz"] for mode in summary["bridge_modes"]] == pytest.approx(bridge.frequencies / (2 * np.pi))
+    assert summary["bridge_modes"][0]["frequency_hz"] < OMEGA / (2 * np.pi)  # bearings and damage soften it
+    assert summary["scenario"]["bridge"]["segments"] == [{"from_m": 19.5, "to_m": 20.5, "EI_factor": 0.5,
+                                                          "mass_factor": 1.0}]  # fmt: skip
+    again = scenario_from_dict(summary["scenario"]).case()
+    assert again.as_built == scenario.case().as_built
+    refused = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path), "--effect",
+                              "moment@20"], capture_output=True, text=True, cwd=ROOT, timeout=120)  # fmt: skip
+    assert refused.returncode == 2 and "is a beam as built" in refused.stderr
