@@ -860,3 +860,4 @@ def warm() -> None:
     simulate(small)  # GMRES, and the uncoupled responses
     simulate(small, update="average", max_iterations=1)  # the bridge's pass on its own
     simulate(small, method="monolithic")  # the Gauss–Legendre steps
+    simulate(Case(alpha=0.2, modes=1, bump=5.0, contact="lift-off"))  # the nonlinear vehicle pass

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from refusals import refusal
 from scipy import integrate, optimize
 
 from core import simulate
@@ -84,14 +85,12 @@ def test_a_stepped_beams_first_frequency_agrees_with_an_independent_shooting_sol
     ({"segments": [{"from_m": 10, "to_m": 20, "stiffness": 2}]}, "unknown key bridge.segments[0].stiffness"),
 ], ids=["support-off-end", "negative", "text", "leaves", "overlap", "zero-factor", "loss", "ei-and-frequency",
         "misspelt"])  # fmt: skip
-def test_a_bad_beam_is_one_line_naming_the_entry(tmp_path, bridge, words):
+def test_a_bad_beam_is_one_line_naming_the_entry(tmp_path, capsys, bridge, words):
     data = Case().scenario().to_dict()
     data["bridge"].update(bridge)
     path = tmp_path / "beam.json"
     path.write_text(json.dumps(data))
-    done = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path)], capture_output=True,
-                          text=True, cwd=ROOT, timeout=120)  # fmt: skip
-    assert done.returncode == 2 and words in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert words in refusal(capsys, "run", "--scenario", str(path), process="x_m = 13" in words)
 
 
 def test_a_beam_nothing_holds_up_and_a_step_over_a_bearing_are_refused():

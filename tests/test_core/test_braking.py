@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from refusals import refusal
 from scipy.integrate import solve_ivp
 
 from core import simulate
@@ -120,7 +121,7 @@ def test_without_heights_the_braking_is_kinematics_only_and_the_result_says_so()
                                                         "to 5 m (did you mean 1800 mm = 1.8 m?)"),
     (lambda d: d["articulation"].update(height=1.2), "unknown key articulation.height"),
 ], ids=["one-body-without", "articulation-without", "millimetres", "misspelt"])  # fmt: skip
-def test_a_five_axle_files_heights_come_together_or_not_at_all(tmp_path, change, words):
+def test_a_five_axle_files_heights_come_together_or_not_at_all(tmp_path, capsys, change, words):
     data = library_spec("five-axle").to_dict()
     assert data["bodies"][1]["cg_height_m"] == 2.0 and data["articulation"]["height_m"] == 1.2
     change(data)
@@ -129,9 +130,7 @@ def test_a_five_axle_files_heights_come_together_or_not_at_all(tmp_path, change,
     with pytest.raises(ValueError) as raised:
         read_vehicle(path)
     assert words in str(raised.value)
-    done = subprocess.run([sys.executable, "-m", "dashboard", "vehicle", str(path)], capture_output=True, text=True,
-                          cwd=ROOT, timeout=120)  # fmt: skip
-    assert done.returncode == 2 and words in done.stderr, done.stderr
+    assert words in refusal(capsys, "vehicle", str(path), process="millimetres" in words or "1800" in words)
 
 
 def test_a_scenario_of_a_braking_file_truck_runs_through_the_command_line(tmp_path):

@@ -2,12 +2,11 @@
 
 import dataclasses
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from refusals import refusal
 
 from core import simulate
 from core.case import Case
@@ -83,7 +82,7 @@ def test_leaf_and_air_trucks_load_a_smooth_road_differently():
     (lambda a: a.update(suspension={"kind": "air"}), "suspension_stiffness_N_per_m is given, but an air suspension"),
     (lambda a: a.update(suspension={"kind": "leaf", "friction": 5e3}), "unknown key axles[0].suspension.friction"),
 ], ids=["negative", "text", "absurd", "no-stick", "unknown-kind", "air-with-springs", "misspelt"])  # fmt: skip
-def test_a_bad_suspension_is_one_line_naming_it(tmp_path, change, words):
+def test_a_bad_suspension_is_one_line_naming_it(tmp_path, capsys, change, words):
     data = library_spec("two-axle").to_dict()
     change(data["axles"][0])
     path = tmp_path / "truck.json"
@@ -91,9 +90,7 @@ def test_a_bad_suspension_is_one_line_naming_it(tmp_path, change, words):
     with pytest.raises(ValueError) as raised:
         read_vehicle(path)
     assert words in str(raised.value)
-    done = subprocess.run([sys.executable, "-m", "dashboard", "vehicle", str(path)], capture_output=True, text=True,
-                          cwd=ROOT, timeout=120)  # fmt: skip
-    assert done.returncode == 2 and words in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert words in refusal(capsys, "vehicle", str(path), process="-5 is out" in words)
 
 
 def test_leaf_and_air_files_round_trip():
