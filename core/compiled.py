@@ -654,13 +654,13 @@ def gauss_legendre_steps(state, h, a, inverse, constant, shapes, shape_rates, of
     return out
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _friction_force(stroke, slip, limit, stick):
     """An elastic–perfectly plastic element's force: its spring k_stick (stroke − slip), at most ±F_c."""
     return min(max(stick * (stroke - slip), -limit), limit)
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _slip_after(stroke, slip, limit, stick):
     """The element's slip after a step to ``stroke`` (return mapping): a sliding element's force stays at F_c."""
     trial = stick * (stroke - slip)
@@ -683,7 +683,7 @@ def friction_forces(strokes, limit, stick):
     return forces
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, out, raw):
     """Each tyre's load at time ``tau`` in sample interval k: ``raw`` the linear law P_s + k_t δ + c_t δ̇ (the
     surface held linearly between samples, with the steps met so far in ``offset``), ``out`` it clipped at 0
@@ -701,7 +701,7 @@ def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, li
         out[w] = max(raw[w], 0.0) if lift_off else raw[w]
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
                    limits, stick, lift_off, loads, raw, force, acceleration):  # fmt: skip
     """q̈ = M⁻¹ (Aᵀ (P − P_s) − K q − C q̇ − Σ_j r_j F_j), F_j the friction elements' forces with slips ``z``."""
@@ -728,7 +728,7 @@ def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damp
         acceleration[d] = total
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits,
          stick, lift_off, work):  # fmt: skip
     """One classical Runge–Kutta step of the vehicle from time a to b (within sample interval k), in place."""
@@ -752,7 +752,7 @@ def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, cont
         v[d] += h / 6 * (slopes_v[0, d] + 2 * slopes_v[1, d] + 2 * slopes_v[2, d] + slopes_v[3, d])
 
 
-@njit(cache=True, inline="always")  # inlined: a call per stage would cost more than the stage
+@njit(cache=True)
 def _step(w, rise, tau, k, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct, static, lift_off, loads, raw):
     """Wheel ``w`` meets a sudden ``rise`` of the road at ``tau``: its spring sees it at once, and its damper's
     impulse c_t·rise jolts the vehicle, when the tyre is on the road and the impulse pushes (or always, with
