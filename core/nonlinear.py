@@ -31,7 +31,7 @@ from .coupling import CoupledSolution, iterate
 
 SUBSTEPS_PER_PERIOD = 32  # Runge–Kutta steps per period of the vehicle's fastest mode (stuck leaf springs too)
 MAX_SUBSTEPS = 512
-MIN_SUBSTEPS = 2  # the kinks of lift-off and friction fall between samples: at least two steps to each
+MIN_SUBSTEPS = 1  # the samples already resolve the vehicle: a step each, and more for its fast modes
 MAX_FLIGHTS = 10_000
 
 
