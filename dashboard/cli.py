@@ -20,6 +20,7 @@ import numpy as np
 
 from core import CONTACTS, __version__, compiled
 from core import files as from_files
+from core.beam import BeamAsBuilt, Support, damage
 from core.case import Case
 from core.effects import Effect
 from core.files import write_atomically
@@ -183,6 +184,12 @@ def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--response-point", type=_number, default=None, metavar="METRES",
                         help="where deflections are measured, in m from the entry [default: midspan of the "
                         "longest span]")  # fmt: skip
+    parser.add_argument("--bearings", type=_number, default=None, metavar="N_PER_M",
+                        help="every span end on an elastic bearing of this vertical stiffness (N/m) instead of a "
+                        "rigid pin; the frequencies then follow from the beam [default: rigid]")  # fmt: skip
+    parser.add_argument("--damage", type=_damage, action="append", default=None, metavar="FROM:TO:LOSS",
+                        help="a damaged zone from FROM to TO m, its EI lost by the fraction LOSS (e.g. 19.5:20.5:0.5); "
+                        "repeat for more [default: none]")  # fmt: skip
     parser.add_argument("--exit-step-mm", type=_number, default=None, metavar="MM",
                         help="the exit joint's step (mm; negative, a drop), −200 to 200; in millimetres of road, "
                         "not in y_st [default: 0]")  # fmt: skip
@@ -301,7 +308,8 @@ MODEL_DEFAULTS = {"vehicle": "sdof", "own_vehicle": False, "roughness": "none", 
 # seen as given even when its value equals the default.
 CASE_DESTS = (*(field for field, _ in CASE_OPTIONS.values()), *(o[2:].replace("-", "_") for o in PHYSICAL_OPTIONS),
               *(o[2:].replace("-", "_") for o in BRIDGE_OPTIONS), "modes", *MODEL_DEFAULTS, "vehicle_file", "spans",
-              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration", "meeting",
+              "modes_file", "profile_file", "response_point", "platoon", "gap_m", "acceleration", "meeting", "bearings",
+              "damage",
               "rayleigh")  # fmt: skip
 
 
@@ -406,10 +414,52 @@ def _case_from_options(args) -> Case:
         **model_from_args(args),
         **damping,
     )
+    if args.bearings is not None and not 0 < args.bearings <= 1e14:
+        raise ValueError(f"--bearings = {args.bearings:g} is out of range; expected a vertical stiffness above 0 and "
+                         "at most 1e14 N/m")  # fmt: skip
+    if args.bearings is not None or args.damage:
+        ends = case.span * np.concatenate([[0.0], np.cumsum(case.spans)])
+        supports = () if args.bearings is None else tuple(Support(float(x), args.bearings) for x in ends)
+        case = case.replace(as_built=BeamAsBuilt(supports, tuple(damage(*zone) for zone in args.damage or ())))
     if runs_as_it_is(args):  # the vehicle's own values, then those the user gave on top
         case = case.with_own_vehicle()
         case = case.replace(**given) if given else case
     return with_physical_options(case, args)
+
+
+def _damage(text: str) -> tuple[float, float, float]:
+    """FROM:TO:LOSS as three numbers (checked by core)."""
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        return tuple(float(part) for part in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{shorten_text(text)!r} is not FROM:TO:LOSS, e.g. 19.5:20.5:0.5") from None
+
+
+def shorten_text(text: str, most: int = 40) -> str:
+    return text if len(text) <= most else text[: most - 1] + "…"
+
+
+def beam_command(case: Case) -> list[str]:
+    """--bearings and --damage for the beam as built, when they can say it (equal bearings at every span end,
+    damage as stiffness loss); else a shell comment that the scenario gives it."""
+    built = case.as_built
+    if built is None:
+        return []
+    words = []
+    stiffnesses = {s.vertical_stiffness for s in built.supports}
+    ends = case.span * np.concatenate([[0.0], np.cumsum(case.spans)])
+    uniform = (len(built.supports) == len(ends) and len(stiffnesses) == 1 and None not in stiffnesses
+               and all(s.rotational_stiffness == 0 for s in built.supports))  # fmt: skip
+    if built.supports and not uniform or any(s.mass_factor != 1 for s in built.segments):
+        return ["#", "this", "beam", "as", "built", "is", "given", "whole", "by", "the", "scenario"]
+    if built.supports:
+        words += ["--bearings", repr(stiffnesses.pop())]
+    for segment in built.segments:
+        words += ["--damage", f"{segment.start!r}:{segment.stop!r}:{1 - segment.stiffness_factor!r}"]
+    return words
 
 
 def with_physical_options(case: Case, args) -> Case:
@@ -501,7 +551,7 @@ def model_command(case: Case) -> list[str]:
         words += ["--exit-step-mm", repr(1000 * case.exit_step)]
     if case.contact != "two-way":
         words += ["--contact", case.contact]
-    return words
+    return words + beam_command(case)
 
 
 def report_command(case: Case, solver: dict, title: str, notes: str, out: str, traffic=None) -> str:

@@ -124,3 +124,23 @@ def test_a_scenario_of_a_span_on_bearings_runs_and_reports_its_modes(tmp_path):
     refused = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path), "--effect",
                               "moment@20"], capture_output=True, text=True, cwd=ROOT, timeout=120)  # fmt: skip
     assert refused.returncode == 2 and "is a beam as built" in refused.stderr
+
+
+def test_the_command_line_takes_bearings_and_damage_and_reproduces_them(capsys):
+    from dashboard.cli import main
+
+    assert main(["run", "--bearings", "2e8", "--damage", "19.5:20.5:0.5", "--modes", "5", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    built = BeamAsBuilt((Support(0.0, 2e8), Support(LENGTH, 2e8)), (damage(19.5, 20.5, 0.5),))
+    expected = Case(modes=5, as_built=built)
+    assert summary["std_error"] == pytest.approx(simulate(expected).std_error, rel=1e-12)
+    assert [m["frequency_hz"] for m in summary["bridge_modes"]] == pytest.approx(
+        expected.bridge().frequencies / (2 * np.pi))  # fmt: skip
+    from dashboard.cli import case_command
+
+    words = case_command(expected, {})
+    assert words[-4:] == ["--bearings", "200000000.0", "--damage", "19.5:20.5:0.5"]
+    for bad, words, process in ((["--bearings", "-3"], "--bearings = -3 is out of range", False),
+                                (["--damage", "1:2"], "'1:2' is not FROM:TO:LOSS", True),  # argparse's own exit
+                                (["--damage", "10:50:0.5"], "leaves the bridge", False)):  # fmt: skip
+        assert words in refusal(capsys, "run", *bad, process=process)
