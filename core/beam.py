@@ -112,9 +112,9 @@ class BeamAsBuilt:
         return stiffness, mass
 
 
-def beam_modes(span_ends: np.ndarray, rigidity: float, mass_per_length: float, modes: int, built: BeamAsBuilt):
-    """Nodes, frequencies (rad/s), nodal [w, θ] shapes (modes, nodes, 2; largest |w| 1) and modal masses of the
-    beam as built, by Hermite finite elements; raises ValueError for a beam nothing holds up."""
+def _assemble(span_ends: np.ndarray, rigidity: float, mass_per_length: float, modes: int, built: BeamAsBuilt):
+    """The beam's mesh and matrices: nodes, each element's EI, the beam's stiffness (without the bearings'
+    springs), the whole stiffness, the mass, and the rigidly fixed dofs."""
     spans = np.diff(span_ends)
     per_span = max(ELEMENTS_PER_SPAN, 8 * -(-modes // len(spans)))
     edges = [span_ends[0], *span_ends[1:]]
@@ -136,6 +136,7 @@ def beam_modes(span_ends: np.ndarray, rigidity: float, mass_per_length: float, m
         dofs = slice(2 * e, 2 * e + 4)
         stiffness[dofs, dofs] += rigidity * stiffness_factor[e] * k
         mass[dofs, dofs] += mass_per_length * mass_factor[e] * m
+    beam = stiffness.copy()
     fixed = []
     for x in span_ends:
         node = int(np.argmin(np.abs(nodes - x)))
@@ -145,6 +146,14 @@ def beam_modes(span_ends: np.ndarray, rigidity: float, mass_per_length: float, m
         else:
             stiffness[2 * node, 2 * node] += support.vertical_stiffness
         stiffness[2 * node + 1, 2 * node + 1] += support.rotational_stiffness
+    return nodes, rigidity * stiffness_factor, beam, stiffness, mass, np.array(fixed, dtype=np.intp)
+
+
+def beam_modes(span_ends: np.ndarray, rigidity: float, mass_per_length: float, modes: int, built: BeamAsBuilt):
+    """Nodes, frequencies (rad/s), nodal [w, θ] shapes (modes, nodes, 2; largest |w| 1) and modal masses of the
+    beam as built, by Hermite finite elements; raises ValueError for a beam nothing holds up."""
+    nodes, _, _, stiffness, mass, fixed = _assemble(span_ends, rigidity, mass_per_length, modes, built)
+    size = stiffness.shape[0]
     free = np.setdiff1d(np.arange(size), fixed)
     try:
         squared, vectors = linalg.eigh(stiffness[np.ix_(free, free)], mass[np.ix_(free, free)],
@@ -181,3 +190,108 @@ def describe(built: BeamAsBuilt) -> str:
         parts.append(f"EI ×{segment.stiffness_factor:g}, m ×{segment.mass_factor:g} from {segment.start:g} to "
                      f"{segment.stop:g} m")  # fmt: skip
     return "; ".join(parts) if parts else "as the reference"
+
+
+class FEStatics:
+    """Exact static influence lines of the beam as built, from the same finite-element model as its modes
+    (the attributes and methods :class:`core.statics.BeamStatics` has, which :mod:`core.effects` uses).
+
+    A unit load at ``a`` loads its element's nodes consistently; the nodal displacements are then exact for an
+    Euler–Bernoulli beam, and every effect at a section x is a linear functional e_x of them, so by reciprocity
+    its influence line is g_x · f(a) with g_x = K⁻¹ e_x, one solve per section. In the element that carries both
+    the load and the section, the fixed–fixed element's own solution under the load is added. A reaction is
+    the load on its support's node less the beam's internal force there (at a bearing, its spring's force).
+    """
+
+    def __init__(self, span_ends: np.ndarray, rigidity: float, mass_per_length: float, built: BeamAsBuilt):
+        nodes, element_rigidity, beam, stiffness, _, fixed = _assemble(span_ends, rigidity, mass_per_length, 1, built)
+        size = stiffness.shape[0]
+        free = np.setdiff1d(np.arange(size), fixed)
+        self.flexibility = np.zeros((size, size))
+        self.flexibility[np.ix_(free, free)] = linalg.inv(stiffness[np.ix_(free, free)])
+        self.nodes, self.element_rigidity, self.beam = nodes, element_rigidity, beam
+        self.supports = tuple(float(x) for x in span_ends)
+        self.flexural_rigidity = rigidity  # the reference section's
+        self.mass_per_length = mass_per_length
+        self.built = built
+        self.edges = tuple(sorted({*self.supports, *(v for g in built.segments for v in (g.start, g.stop))}))
+        self._support_nodes = [int(np.argmin(np.abs(nodes - x))) for x in span_ends]
+
+    @property
+    def length(self) -> float:
+        return self.supports[-1]
+
+    def mass_at(self, x) -> np.ndarray:
+        return self.mass_per_length * self.built.factors(np.asarray(x, dtype=float))[1]
+
+    def support_index(self, x: float, tolerance: float = 1e-6) -> int | None:
+        gaps = np.abs(np.asarray(self.supports) - x)
+        index = int(np.argmin(gaps))
+        return index if gaps[index] <= tolerance * self.length else None
+
+    def _element(self, x):
+        """Each point's element, its local coordinate s in [0, 1] and the element's length."""
+        nodes = self.nodes
+        x = np.asarray(x, dtype=float)
+        element = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, len(nodes) - 2)
+        h = nodes[element + 1] - nodes[element]
+        return element, np.clip((x - nodes[element]) / h, 0.0, 1.0), h
+
+    def _loads(self, a):
+        """The consistent loads of unit loads at ``a``: each one's 4 dofs and their shares, and its element."""
+        element, s, h = self._element(a)
+        shares = np.stack([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (s**3 - s**2)])
+        return 2 * element + np.arange(4)[:, None], shares, element
+
+    def influence(self, kind: str, x, a) -> np.ndarray:
+        from .statics import KINDS, listed
+
+        a = np.asarray(a, dtype=float)
+        on = (a >= 0) & (a <= self.length)
+        flat = np.clip(a, 0.0, self.length).ravel()
+        dofs, shares, loaded = self._loads(flat)
+        if kind == "reaction":
+            index = self.support_index(x)
+            if index is None:
+                raise ValueError(f"x = {x:g} m is not a support; the supports are at {listed(self.supports)} m")
+            row = 2 * self._support_nodes[index]
+            g = self.flexibility @ self.beam[row]
+            direct = np.sum(np.where(dofs == row, shares, 0.0), axis=0)
+            values = direct - np.sum(g[dofs] * shares, axis=0)
+            return np.where(on, values.reshape(a.shape), 0.0)
+        if kind not in KINDS:
+            raise ValueError(f"kind = {kind!r} is not one of {', '.join(KINDS)}")
+        sections = np.atleast_1d(np.asarray(x, dtype=float))
+        out = np.stack([self._line(kind, float(section), dofs, shares, loaded, flat) for section in sections])
+        out = np.where(on.ravel(), out, 0.0)
+        return out.reshape(a.shape) if np.ndim(x) == 0 else out.reshape(len(sections), *a.shape)
+
+    def _line(self, kind, x, dofs, shares, loaded, a) -> np.ndarray:
+        element, s, h = (np.asarray(v).item() for v in self._element(x))
+        rigidity = self.element_rigidity[element]
+        functional = np.zeros(self.flexibility.shape[0])
+        local = 2 * element + np.arange(4)
+        if kind == "deflection":
+            functional[local] = [1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3,
+                                 h * (s**3 - s**2)]  # fmt: skip
+        elif kind == "moment":  # M = −EI w″
+            second = np.array([-6 + 12 * s, h * (-4 + 6 * s), 6 - 12 * s, h * (6 * s - 2)]) / h**2
+            functional[local] = -rigidity * second
+        else:  # the shear, V = dM/dx = −EI w‴
+            functional[local] = -rigidity * np.array([12, 6 * h, -12, 6 * h]) / h**3
+        g = self.flexibility @ functional
+        values = np.sum(g[dofs] * shares, axis=0)
+        here = loaded == element  # the fixed–fixed element's own response to a load on it
+        if here.any():
+            p = a[here] - self.nodes[element]
+            b, at = h - p, x - self.nodes[element]
+            end_moment, end_shear = -p * b**2 / h**2, b**2 * (h + 2 * p) / h**3
+            left = a[here] <= x  # a load at the section is left of it, as core.statics has it
+            beyond = np.where(left, at - p, 0.0)
+            if kind == "deflection":
+                values[here] += -(end_moment * at**2 / 2 + end_shear * at**3 / 6 - beyond**3 / 6) / rigidity
+            elif kind == "moment":
+                values[here] += end_moment + end_shear * at - beyond
+            else:
+                values[here] += end_shear - left
+        return values

@@ -221,9 +221,9 @@ class ModalBridge:
     def as_built(cls, spans, mass_per_length: float, omega_1: float, damping: float, modes: int, built) -> ModalBridge:
         """The beam as built (:class:`core.beam.BeamAsBuilt`: elastic bearings, segments of another section):
         EI is the uniform pinned reference beam's whose first frequency is ``omega_1``, and the modes are the
-        finite-element model's (:func:`core.beam.beam_modes`), so their frequencies follow from it. It has no
-        exact static influence lines: its moments, shears and reactions are not offered."""
-        from .beam import beam_modes, describe
+        finite-element model's (:func:`core.beam.beam_modes`), so their frequencies follow from it; its static
+        influence lines come from the same model (:class:`core.beam.FEStatics`)."""
+        from .beam import FEStatics, beam_modes, describe
 
         reference = cls.continuous(spans, mass_per_length, omega_1, damping, modes)
         span_ends = np.asarray(reference.supports, dtype=float)
@@ -241,7 +241,7 @@ class ModalBridge:
             name=f"{reference.name.rsplit(',', 1)[0]} as built ({describe(built)}), {modes} modes",
             response_point=reference.response_point,
             supports=reference.supports,
-            statics=None,
+            statics=FEStatics(span_ends, reference.statics.flexural_rigidity, mass_per_length, built),
         )
 
     @classmethod

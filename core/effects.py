@@ -98,10 +98,9 @@ class Effect:
                              f"{bridge.span:g} m")  # fmt: skip
         statics = bridge.statics
         if statics is None and self.kind in ("moment", "shear", "reaction"):
-            source = "is a beam as built" if "as built" in bridge.name else "comes from a modes file"
             raise ValueError(
-                f"effect {self.label}: the bridge ({bridge.name}) {source} and has no exact static influence "
-                f"lines here, so its {self.kind} cannot be computed; deflection and acceleration can"
+                f"effect {self.label}: the bridge ({bridge.name}) comes from a modes file and has no stiffness "
+                f"model, so its {self.kind} cannot be computed; deflection and acceleration can"
             )
         if self.kind == "reaction" and statics.support_index(self.x) is None:
             raise ValueError(f"effect {self.label}: x = {self.x:g} m is not a support; the supports are at "
@@ -198,13 +197,13 @@ def modal_weights(bridge, kind: str, sections, quadrature=None) -> np.ndarray:
     weighted = np.empty((len(sections), bridge.modes))
     for i, (x, (points, weights)) in enumerate(zip(sections, rules, strict=True)):
         influence = statics.influence(kind, float(x), points)
-        weighted[i] = shapes[:, ends[i] : ends[i + 1]] @ (weights * influence)
-    return statics.mass_per_length * bridge.frequencies**2 * weighted
+        weighted[i] = shapes[:, ends[i] : ends[i + 1]] @ (weights * statics.mass_at(points) * influence)
+    return bridge.frequencies**2 * weighted
 
 
 def section_quadrature(bridge, sections):
     """Each section's quadrature rule along the deck, and the mode shapes at all their points (one evaluation)."""
-    rules = [_quadrature(bridge.statics.supports, float(x)) for x in sections]
+    rules = [_quadrature(bridge.statics.edges, float(x)) for x in sections]
     return rules, bridge.shape(np.concatenate([points for points, _ in rules]))
 
 

@@ -44,6 +44,15 @@ class BeamStatics:
         return self.supports[-1]
 
     @property
+    def edges(self) -> tuple[float, ...]:
+        """Where the influence lines and the mass may jump or kink: the supports."""
+        return self.supports
+
+    def mass_at(self, x) -> np.ndarray:
+        """The mass per length at ``x`` (kg/m): uniform."""
+        return np.full(np.shape(x), self.mass_per_length)
+
+    @property
     def interior(self) -> np.ndarray:
         return np.asarray(self.supports[1:-1], dtype=float)
 

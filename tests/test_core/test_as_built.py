@@ -121,9 +121,7 @@ def test_a_scenario_of_a_span_on_bearings_runs_and_reports_its_modes(tmp_path):
                                                           "mass_factor": 1.0}]  # fmt: skip
     again = scenario_from_dict(summary["scenario"]).case()
     assert again.as_built == scenario.case().as_built
-    refused = subprocess.run([sys.executable, "-m", "dashboard", "run", "--scenario", str(path), "--effect",
-                              "moment@20"], capture_output=True, text=True, cwd=ROOT, timeout=120)  # fmt: skip
-    assert refused.returncode == 2 and "is a beam as built" in refused.stderr
+    assert [effect["label"] for effect in summary["effects"]] == ["deflection@20"]
 
 
 def test_the_command_line_takes_bearings_and_damage_and_reproduces_them(capsys):
@@ -144,3 +142,75 @@ def test_the_command_line_takes_bearings_and_damage_and_reproduces_them(capsys):
                                 (["--damage", "1:2"], "'1:2' is not FROM:TO:LOSS", True),  # argparse's own exit
                                 (["--damage", "10:50:0.5"], "leaves the bridge", False)):  # fmt: skip
         assert words in refusal(capsys, "run", *bad, process=process)
+
+
+def test_the_finite_element_influence_lines_of_a_uniform_beam_are_the_exact_ones():
+    from core.beam import FEStatics
+    from core.statics import BeamStatics
+
+    for ends in (np.array([0.0, 40.0]), np.array([0.0, 18.0, 42.0, 60.0])):
+        model, exact = FEStatics(ends, RIGIDITY, MASS, BeamAsBuilt()), BeamStatics(tuple(ends), RIGIDITY, MASS)
+        loads = np.linspace(0, ends[-1], 1201)
+        sections = np.array([0.0, 9.0, 13.37, 18.0, 30.1, ends[-1] / 2])
+        for kind in ("deflection", "moment", "shear"):
+            expected = exact.influence(kind, sections, loads)
+            assert np.max(np.abs(model.influence(kind, sections, loads) - expected)) < 1e-10 * np.max(np.abs(expected))
+        for x in ends:
+            assert np.max(np.abs(model.influence("reaction", x, loads) - exact.influence("reaction", x, loads))) < 1e-10
+
+
+def _force_method_moments(ends, factor_at, section, loads):
+    """Moments at ``section`` of a continuous beam of EI(x) = EI·factor_at(x) under unit loads at ``loads``, by the
+    force method: the interior reactions cancel the simply supported beam's deflection at the interior supports,
+    each flexibility ∫ M_i M_j / EI dx integrated numerically (independent of the finite elements)."""
+    length, interior = ends[-1], ends[1:-1]
+    x = np.linspace(0, length, 120_001)
+    weight = np.full(len(x), x[1] - x[0])
+    weight[[0, -1]] /= 2
+    flexible = weight / (RIGIDITY * factor_at(x))
+
+    def simple(at, a):  # the simply supported beam's moment at ``at`` under a unit load at ``a``
+        return np.where(a <= at, a * (length - at), at * (length - a)) / length
+
+    unit = np.stack([simple(x, s) for s in interior])  # (J, x)
+    flexibility = (unit * flexible) @ unit.T
+    moments = []
+    for a in loads:
+        free = unit @ (flexible * simple(x, a))
+        redundants = np.linalg.solve(flexibility, free)
+        moments.append(simple(section, a) - redundants @ np.array([simple(section, s) for s in interior]))
+    return np.array(moments)
+
+
+def test_a_haunched_three_span_beams_moments_agree_with_the_force_method():
+    spans = [18.0, 24.0, 18.0]
+    haunches = (Segment(14.0, 22.0, 2.0, 1.3), Segment(38.0, 46.0, 2.0, 1.3))  # deeper and heavier over the piers
+    built = BeamAsBuilt(segments=haunches)
+    bridge = ModalBridge.as_built(spans, MASS, OMEGA, 0.02, 5, built)
+    ends = np.array([0.0, 18.0, 42.0, 60.0])
+
+    def factor_at(x):
+        return built.factors(x)[0]
+
+    loads = np.linspace(0.5, 59.5, 25)
+    for section in (9.0, 18.0, 30.0):
+        expected = _force_method_moments(ends, factor_at, section, loads)
+        found = bridge.statics.influence("moment", section, loads)
+        assert np.max(np.abs(found - expected)) < 1e-5 * np.max(np.abs(expected))  # the reference's quadrature
+    # equilibrium: the reactions, bearings or not, carry the load
+    sprung = ModalBridge.as_built(spans, MASS, OMEGA, 0.02, 5, BeamAsBuilt((Support(0.0, 5e7), Support(60.0, 5e7)),
+                                                                            haunches))  # fmt: skip
+    for statics in (bridge.statics, sprung.statics):
+        reactions = np.stack([statics.influence("reaction", s, loads) for s in statics.supports])
+        np.testing.assert_allclose(reactions.sum(axis=0), 1.0, atol=1e-9)
+        np.testing.assert_allclose(np.asarray(statics.supports) @ reactions, loads, atol=1e-7)  # moments about 0
+
+
+def test_effects_on_a_span_on_bearings_follow_the_springs():
+    k = 2e8
+    case = Case(modes=20, alpha=0.05, as_built=BeamAsBuilt((Support(0.0, k), Support(LENGTH, k))))
+    result = simulate(case, effects=["reaction@0", "deflection@0", "moment@20"])
+    reaction, at_bearing, moment = result.effects
+    assert np.max(np.abs(reaction.coupled - k * at_bearing.coupled)) < 1e-9 * np.max(np.abs(reaction.coupled))
+    assert reaction.peak("quasi_static") == pytest.approx(case.vehicle_model().weight, rel=1e-9)
+    assert moment.daf("coupled") > 1
