@@ -153,7 +153,8 @@ class Case:
                 raise ValueError(f"as_built = {self.as_built!r} is not a BeamAsBuilt (see core.beam)")
             if self.modes_table is not None:
                 raise ValueError("a modes file gives the bridge's own modes: drop the supports and segments")
-            ends = self.span * np.concatenate([[0.0], np.cumsum(self.spans)])
+            shares = np.atleast_1d(np.asarray(self.spans, dtype=float))
+            ends = self.span * np.concatenate([[0.0], np.cumsum(shares)]) / shares.sum()  # spans not yet normalised
             self.as_built.check(ends)
             elastic = {s.x for s in self.as_built.supports if s.vertical_stiffness is not None}
             for height, where, name in ((self.bump, 0.0, "the step at entry"), (self.exit_step, self.span,

@@ -20,11 +20,13 @@ import time
 from contextlib import contextmanager
 from urllib.parse import urlencode
 
+import numpy as np
 import panel as pn
 import param
 from panel.io.state import set_curdoc
 
 from core import Case
+from core.beam import BeamAsBuilt, Segment, Support, damage
 from core.parameters import PARAMETERS
 from core.roughness import ROUGHNESS
 from core.traffic import TrafficLayout
@@ -35,11 +37,13 @@ from . import links, live, tasks
 from .effects_view import KINDS as EFFECT_KINDS
 from .effects_view import EffectPlots, brief, table
 from .inputs import (
+    BEAM,
     BRIDGE,
     BRIDGE_KINDS,
     BUSY_DELAY_MS,
     CHOOSE,
     CONTACT_CHOICES,
+    HAUNCH_SHARE,
     LAST_GOOD,
     LIVE_DRAG_SECONDS,
     MODEL,
@@ -123,6 +127,14 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     approach = param.Number(default=0.0, bounds=(0.0, 1000.0), label="Rough approach before the entry (m)")
     realisations = param.Integer(default=20, bounds=(2, 500), label="Realisations (Monte Carlo)")
     contact = param.Selector(default="two-way", objects=CONTACT_CHOICES, label="Tyre contact")
+
+    bearing_stiffness = param.Number(default=0.0, bounds=(0.0, 1e8), step=50.0,
+                                     label="Bearings: vertical stiffness at every span end (MN/m; 0 = rigid)")
+    haunch = param.Number(default=1.0, bounds=(1.0, 5.0), step=0.1,
+                          label="Haunches: EI over the piers, times the span's (continuous spans; 1 = none)")
+    damage_at = param.Number(default=20.0, bounds=(0.0, 10_000.0), step=0.5, label="Damaged zone: its centre (m)")
+    damage_length = param.Number(default=0.0, bounds=(0.0, 100.0), step=0.5, label="Damaged zone: length (m; 0 = none)")
+    damage_loss = param.Number(default=0.5, bounds=(0.0, 0.95), step=0.05, label="Damaged zone: stiffness lost")
 
     platoon = param.Integer(default=1, bounds=(1, 6), label="Traffic: vehicles in a platoon (1–6)")
     gap_m = param.Number(default=10.0, bounds=(0.0, 200.0), step=1.0,
@@ -290,7 +302,31 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                 "modes_table": self._modes_table if self.bridge_kind == "file" else None,
                 "roughness": "none" if measured else self.roughness,
                 "measured_profile": self._profile_table if measured else None,
-                "approach": self.approach, "tyre_patch": self.tyre_patch, "contact": self.contact}  # fmt: skip
+                "approach": self.approach, "tyre_patch": self.tyre_patch, "contact": self.contact,
+                "as_built": self._as_built()}  # fmt: skip
+
+    def _as_built(self) -> BeamAsBuilt | None:
+        """The Model tab's bearings, haunches and damaged zone as core's beam as built (None for none)."""
+        if self.bridge_kind == "file":
+            return None
+        ends = self.span * np.concatenate([[0.0], np.cumsum(self._spans())]) / sum(self._spans())
+        supports = () if not self.bearing_stiffness else \
+            tuple(Support(float(x), 1e6 * self.bearing_stiffness) for x in ends)  # fmt: skip
+        segments = []
+        if self.haunch != 1.0:
+            if len(ends) < 3:
+                raise ValueError("haunches sit over the piers of continuous spans: choose continuous spans, or "
+                                 "haunch 1")  # fmt: skip
+            spans = np.diff(ends)
+            for i, pier in enumerate(ends[1:-1]):
+                reach = (HAUNCH_SHARE * spans[i], HAUNCH_SHARE * spans[i + 1])
+                segments.append(Segment(float(pier - reach[0]), float(pier + reach[1]), self.haunch, 1.0))
+        if self.damage_length:
+            half = self.damage_length / 2
+            segments.append(damage(self.damage_at - half, self.damage_at + half, self.damage_loss))
+        if not supports and not segments:
+            return None
+        return BeamAsBuilt(supports, tuple(segments))
 
     def _vehicle_fields(self) -> dict:
         """The Case fields of the vehicle picker: a library model, a published set, or the uploaded file."""
@@ -424,7 +460,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                 self._physical_problem.object = notice(f"Not applied: {reason}.", "danger")
                 raise ValueError(reason)
 
-    @param.depends("method", "tol", "contact", *TRAFFIC, watch=True)
+    @param.depends("method", "tol", "contact", *TRAFFIC, *BEAM, watch=True)
     def _solver_changed(self):
         if not self._syncing:
             self._link_note = ""
@@ -484,7 +520,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._fallen_back = True
         with self._synchronising():
             self.param.update({name: self.param[name].default
-                               for name in NONDIMENSIONAL + BRIDGE + MODEL + TRAFFIC + SOLVER})  # fmt: skip
+                               for name in NONDIMENSIONAL + BRIDGE + MODEL + TRAFFIC + BEAM + SOLVER})  # fmt: skip
         keys = self._link_note.removeprefix("Ignored from the link: ").removesuffix(".")
         whole = f"the case as a whole, which could not be solved ({shorten(reason.rstrip('.'), 160)})"
         self._link_note = "Ignored from the link: " + ", ".join(filter(None, [keys, whole])) + "."
@@ -730,7 +766,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def _show_vehicle(self):
         """Redraw the vehicle card (its drawing only when the vehicle differs; its table carries the peak wheel
         loads of the result); and say what bridge was solved, in metres (proportions times L)."""
-        bridge = f'<p class="vbi-hint">Solved: {escape(self.result.crossing.bridge.name)}.</p>'
+        solved = self.result.crossing.bridge
+        frequencies = ", ".join(f"{omega / (2 * math.pi):.3g}" for omega in solved.frequencies[:4])
+        bridge = (f'<p class="vbi-hint">Solved: {escape(solved.name)}; its first frequencies {frequencies} '
+                  "Hz.</p>")
         if bridge != self._bridge_text.object:
             self._bridge_text.object = bridge
         vehicle, traffic = self.result.crossing.vehicle, self.result.crossing.traffic

@@ -17,8 +17,10 @@ SOLVER = ("modes", "method", "tol")
 MODEL = ("vehicle_model", "bridge_kind", "span_lengths", "roughness", "seed", "tyre_patch", "approach", "contact")
 CONTACT_CHOICES = {"two-way (the paper's)": "two-way", "lift-off: a tyre may leave the road": "lift-off"}
 TRAFFIC = ("platoon", "gap_m", "braking", "meeting")
+BEAM = ("bearing_stiffness", "haunch", "damage_at", "damage_length", "damage_loss")
+HAUNCH_SHARE = 0.15  # a haunch reaches this share of each span on either side of a pier
 # What a shared link carries, in the order it is applied: the model and bridge, then the case.
-URL_PARAMETERS = MODEL + TRAFFIC + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",
+URL_PARAMETERS = MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",
                                                                         "show_effects", "effect_kind", "effect_x")
 BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", "Modes from a file": "file"}
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),

@@ -6,7 +6,7 @@ import panel as pn
 
 from core import __version__
 
-from .inputs import BRIDGE, MODEL, NONDIMENSIONAL, READOUTS, SOLVER, TRAFFIC, VEHICLE
+from .inputs import BEAM, BRIDGE, MODEL, NONDIMENSIONAL, READOUTS, SOLVER, TRAFFIC, VEHICLE
 from .text import HINT_CSS, PRESENT_CSS
 from .theme import Fast
 from .widgets import CaseSlider
@@ -52,6 +52,9 @@ class Layout:
             pn.Param(self.param, parameters=list(MODEL), show_name=False,
                      widgets={"seed": pn.widgets.IntInput, "approach": pn.widgets.FloatInput,
                               "tyre_patch": pn.widgets.FloatInput}),
+            pn.pane.Markdown("**The bridge as built** (the modes follow from it)", styles={"font-size": "0.85em"}),
+            pn.Param(self.param, parameters=list(BEAM), show_name=False,
+                     widgets={name: pn.widgets.FloatInput for name in BEAM}),
             pn.pane.Markdown("**Traffic** (the vehicle above, repeated; a rough road takes one vehicle from the "
                              "entry only)", styles={"font-size": "0.85em"}),
             pn.Param(self.param, parameters=list(TRAFFIC), show_name=False,
