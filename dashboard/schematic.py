@@ -110,3 +110,42 @@ def traffic_table(traffic, peaks) -> str:
     return (f"<p><b>{len(traffic.vehicles)} vehicles</b> ({names}); the run lasts {traffic.duration:.3g} s.</p>"
             '<table class="vbi-axles"><thead><tr><th>vehicle</th><th>axle</th><th>static load (kN)</th>'
             f"<th>peak coupled load (kN)</th></tr></thead><tbody>{rows}</tbody></table>")  # fmt: skip
+
+
+def beam_svg(built, ends, width: int = 640, height: int = 110) -> str:
+    """The beam as built: its EI along the deck (the line's thickness, the factor written over each segment) and
+    its supports (a triangle for a rigid one, a spring for a bearing, with its stiffness)."""
+    ends = [float(x) for x in ends]
+    length = ends[-1]
+    scale = (width - 40) / length
+
+    def screen(x):
+        return 20 + x * scale
+
+    deck_y = 45
+    edges = sorted({*ends, *(v for g in built.segments for v in (g.start, g.stop))})
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" role="img" '
+             'aria-label="the beam as built">']
+    for start, stop in zip(edges[:-1], edges[1:]):  # noqa: B905
+        factor = float(built.factors(np.array([(start + stop) / 2]))[0][0])
+        thickness = 4 * min(max(factor, 0.25), 4.0)
+        colour = "#1f4e79" if factor >= 1 else "#d62728"
+        parts.append(f'<line x1="{screen(start):.1f}" y1="{deck_y}" x2="{screen(stop):.1f}" y2="{deck_y}" '
+                     f'stroke="{colour}" stroke-width="{thickness:.1f}"/>')  # fmt: skip
+        if factor != 1:
+            parts.append(f'<text x="{screen((start + stop) / 2):.1f}" y="{deck_y - 10}" font-size="11" '
+                         f'text-anchor="middle">EI ×{factor:.3g}</text>')  # fmt: skip
+    for x in ends:
+        support = next((s for s in built.supports if abs(s.x - x) <= 1e-6 * length), None)
+        sx = screen(x)
+        if support is None or support.vertical_stiffness is None:
+            parts.append(f'<polygon points="{sx:.1f},{deck_y + 4} {sx - 8:.1f},{deck_y + 18} {sx + 8:.1f},'
+                         f'{deck_y + 18}" fill="#333"/>')  # fmt: skip
+        else:
+            zigzag = " ".join(f"{sx + (6 if i % 2 else -6) * (0 < i < 6):.1f},{deck_y + 4 + 4 * i}" for i in range(7))
+            parts.append(f'<polyline points="{zigzag}" fill="none" stroke="#333" stroke-width="2"/>')
+            parts.append(f'<text x="{sx:.1f}" y="{deck_y + 44}" font-size="10" text-anchor="middle">'
+                         f"{support.vertical_stiffness:.3g} N/m</text>")  # fmt: skip
+    parts.append(f'<text x="{width / 2:.0f}" y="{height - 4}" font-size="11" text-anchor="middle">EI along the '
+                 f"{length:g} m deck (thicker: stiffer; red: below the reference) and its supports</text></svg>")
+    return "".join(parts)

@@ -35,3 +35,13 @@ def test_haunches_sit_over_the_piers_of_continuous_spans():
     np.testing.assert_allclose(explorer.result.crossing.bridge.frequencies, expected.bridge().frequencies)
     explorer.show_effects = True
     assert explorer.deck is not None and "moment" in explorer.deck.kinds  # exact effects on the beam as built
+
+
+def test_the_report_draws_the_beam_as_built_and_lists_its_modes():
+    explorer = Explorer()
+    explorer.param.update(bearing_stiffness=200.0, damage_length=2.0, damage_at=20.0, damage_loss=0.5)
+    html = explorer.report_html()
+    assert 'aria-label="the beam as built"' in html and "EI ×0.5" in html and "2e+08 N/m" in html
+    first = explorer.result.crossing.bridge.frequencies[0] / (2 * np.pi)
+    assert f"<td>1</td><td>{first:.4g}</td>" in html
+    assert "--bearings 200000000.0 --damage 19.0:21.0:0.5" in explorer.report_options()["command"]
