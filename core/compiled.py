@@ -703,12 +703,14 @@ def _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, li
 
 @njit(cache=True)
 def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
-                   limits, stick, lift_off, loads, raw, force, acceleration):  # fmt: skip
-    """q̈ = M⁻¹ (Aᵀ (P − P_s) − K q − C q̇ − Σ_j r_j F_j), F_j the friction elements' forces with slips ``z``."""
+                   limits, stick, forces, lift_off, loads, raw, force, acceleration):  # fmt: skip
+    """q̈ = M⁻¹ (Aᵀ (P − P_s) − K q − C q̇ − Σ_j r_j F_j + Q), F_j the friction elements' forces with slips ``z``
+    and Q the vehicle's own ``forces`` (D, n; braking's), held linearly between samples."""
     wheels, dofs = contact.shape
     _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, loads, raw)
+    share = (tau - t[k]) / (t[k + 1] - t[k])
     for d in range(dofs):
-        total = 0.0
+        total = forces[d, k] + share * (forces[d, k + 1] - forces[d, k])
         for w in range(wheels):
             total += contact[w, d] * (loads[w] - static[w])
         for e in range(dofs):
@@ -730,7 +732,7 @@ def _vehicle_slope(tau, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damp
 
 @njit(cache=True)
 def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits,
-         stick, lift_off, work):  # fmt: skip
+         stick, forces, lift_off, work):  # fmt: skip
     """One classical Runge–Kutta step of the vehicle from time a to b (within sample interval k), in place."""
     dofs = q.shape[0]
     h = b - a
@@ -745,7 +747,7 @@ def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, cont
                 v_stage[d] = v[d] + weight * h * slopes_v[stage - 1, d]
             slopes_q[stage, d] = v_stage[d]
         _vehicle_slope(a + weight * h, k, t, u, u_rate, offset, q_stage, v_stage, z, m_inv, stiffness, damping,
-                       contact, kt, ct, static, rows, limits, stick, lift_off, loads, raw, force,
+                       contact, kt, ct, static, rows, limits, stick, forces, lift_off, loads, raw, force,
                        slopes_v[stage])  # fmt: skip
     for d in range(dofs):
         q[d] += h / 6 * (slopes_q[0, d] + 2 * slopes_q[1, d] + 2 * slopes_q[2, d] + slopes_q[3, d])
@@ -770,14 +772,15 @@ def _step(w, rise, tau, k, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct, s
 
 @_interruptible
 @njit(cache=True)
-def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits, stick,
+def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, static, rows, limits, stick, forces,
                       event_times, event_wheels, event_rises, substeps, lift_off, max_flights):  # fmt: skip
     """The vehicle as it is over the surface ``u`` (W, n; continuous, the steps given as events) with rate
     ``u_rate``: classical Runge–Kutta, ``substeps`` to each sample interval, split at each step (the tyre
     damper's impulse c_t Δu applied there when the tyre is on the road and it pushes; a dip's would pull);
     friction elements return-mapped after each substep. Returns the wheel loads (W, n), clipped at 0 with
     ``lift_off``, and the flights (F, 3): wheel, start and end, each end found between substeps where the
-    unclipped load crosses 0 (linearly); and whether more than ``max_flights`` happened."""
+    unclipped load crosses 0 (linearly); whether more than ``max_flights`` happened; and the vehicle's
+    accelerations q̈ (D, n) at the samples, its own ``forces`` (D, n) included."""
     wheels, n = u.shape
     dofs = m_inv.shape[0]
     q, v, z = np.zeros(dofs), np.zeros(dofs), np.zeros(rows.shape[0])
@@ -797,6 +800,9 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
         event += 1
     _tyre_forces(t[0], 0, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, now_loads, now_raw)
     loads[:, 0] = now_loads
+    accelerations = np.empty((dofs, n))
+    _vehicle_slope(t[0], 0, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
+                   limits, stick, forces, lift_off, work[0], work[1], work[2], accelerations[:, 0])  # fmt: skip
     for w in range(wheels):
         previous[w] = now_raw[w]
         if lift_off and now_raw[w] < 0:
@@ -813,14 +819,14 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
                 when = event_times[event]
                 if when > a:
                     _rk4(a, when, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static,
-                         rows, limits, stick, lift_off, work)  # fmt: skip
+                         rows, limits, stick, forces, lift_off, work)  # fmt: skip
                     a = when
                 _step(event_wheels[event], event_rises[event], a, k, t, u, u_rate, offset, q, v, m_inv, contact, kt,
                       ct, static, lift_off, now_loads, now_raw)  # fmt: skip
                 event += 1
             if b > a:
                 _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
-                     limits, stick, lift_off, work)  # fmt: skip
+                     limits, stick, forces, lift_off, work)  # fmt: skip
             for j in range(rows.shape[0]):
                 stroke = 0.0
                 for d in range(dofs):
@@ -847,7 +853,10 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
             for w in range(wheels):
                 previous[w] = now_raw[w]
         loads[:, k + 1] = now_loads
-    return loads, flights[:count], overflow
+        _vehicle_slope(t[k + 1], k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static,
+                       rows, limits, stick, forces, lift_off, work[0], work[1], work[2],
+                       accelerations[:, k + 1])  # fmt: skip
+    return loads, flights[:count], overflow, accelerations
 
 
 def warm() -> None:

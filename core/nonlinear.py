@@ -70,14 +70,19 @@ class VehiclePass:
             vehicle.tyre_damping, vehicle.static_loads, rows, limits, stick))  # fmt: skip
         self.substeps = substeps(vehicle, float(grid.dt[0]))
         self.lift_off = crossing.contact == "lift-off"
+        traffic = crossing.traffic  # braking's generalized forces on the vehicle, when it transfers load
+        self.forces = np.ascontiguousarray(traffic.inertia_forces(self.t) if traffic is not None and
+                                           traffic.transfers_load else np.zeros((dofs, len(self.t))))  # fmt: skip
         self.flights: tuple = ()
         self.overflow = False
+        self.accelerations = None
 
     def __call__(self, deflection: np.ndarray, rate: np.ndarray) -> np.ndarray:
         surface = np.ascontiguousarray(self.continuous - deflection)
         surface_rate = np.ascontiguousarray(self.rate - rate)
-        loads, flights, self.overflow = compiled.nonlinear_vehicle(
-            self.t, surface, surface_rate, *self.model, *self.events, self.substeps, self.lift_off, MAX_FLIGHTS)
+        loads, flights, self.overflow, self.accelerations = compiled.nonlinear_vehicle(
+            self.t, surface, surface_rate, *self.model, self.forces, *self.events, self.substeps, self.lift_off,
+            MAX_FLIGHTS)  # fmt: skip
         self.flights = tuple((int(w), float(start), float(end)) for w, start, end in flights)
         return loads
 
@@ -124,3 +129,17 @@ def solve(grid, tol: float, max_iterations: int, guess=None) -> tuple[np.ndarray
                                solution.iterations, solution.residuals, f"{solution.message} ({how})",
                                solution.route)  # fmt: skip
     return initial[0], solution, vehicle_pass.flights
+
+
+def vehicle_accelerations(result) -> np.ndarray:
+    """The vehicle's accelerations q̈ (dofs, n; m/s², and rad/s² for pitch) over ``result``'s samples from the
+    entry: the vehicle driven once more over the road lowered by the coupled deflection (the bridge's response to
+    the coupled loads), by the same stepping as the nonlinear pass, whatever the vehicle."""
+    grid = result.crossing.grid(float(result.t[1] - result.t[0]))
+    if grid.t.shape[1] != grid.entry + len(result.t):
+        raise ValueError("the result's samples cannot be rebuilt; solve it again with its default time step")
+    loads = np.concatenate([grid.initial_loads[0][:, : grid.entry], result.load_coupled], axis=1)
+    under, under_rate, _ = grid.bridge_response(loads[None])
+    vehicle_pass = VehiclePass(grid)
+    vehicle_pass(under[0], under_rate[0])
+    return vehicle_pass.accelerations[:, grid.entry :]

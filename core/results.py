@@ -219,7 +219,25 @@ class Result:
             for number, mover in enumerate(traffic.movers, start=1):
                 columns[f"x_{number}"] = mover.front_axle_m + mover.travelled(self.t)
                 columns[f"speed_{number}"] = mover.speed(self.t)
+        for name, values in zip(self.crossing.vehicle.coordinates, self.vehicle_accelerations(), strict=True):
+            columns[f"acc_{name}"] = values
         return columns
+
+    def vehicle_accelerations(self) -> np.ndarray:
+        """What the vehicle feels: each coordinate's acceleration (dofs, n) over the crossing, m/s² (rad/s² for a
+        pitch), named by :attr:`core.vehicle.LumpedVehicle.coordinates` (:func:`core.nonlinear.vehicle_accelerations`:
+        to about 1e-3 of the exact filter's, the road under the wheels being held linearly between samples)."""
+        if "_accelerations" not in self.__dict__:
+            from .nonlinear import vehicle_accelerations
+
+            object.__setattr__(self, "_accelerations", vehicle_accelerations(self))
+        return self.__dict__["_accelerations"]
+
+    def acceleration_summary(self) -> list[dict]:
+        """Each vehicle coordinate's peak |acceleration| and its RMS over the crossing."""
+        return [{"name": f"acc_{name}", "unit": "rad/s²" if "pitch" in name else "m/s²",
+                 "peak": float(np.max(np.abs(values))), "rms": float(np.sqrt(np.mean(values**2)))}
+                for name, values in zip(self.crossing.vehicle.coordinates, self.vehicle_accelerations(), strict=True)]
 
     def effect(self, label: str):
         """The :class:`core.effects.EffectHistory` asked for as ``label`` (e.g. "moment@20")."""
@@ -294,6 +312,7 @@ class Result:
             },
             "warnings": list(self.warnings),
             "wheel_loads": self.wheel_loads(),
+            "vehicle_accelerations": self.acceleration_summary(),
             "effects": [history.summary() for history in self.effects],
             "code_comparison": self.code_comparison(),
             "samples": len(self.t),

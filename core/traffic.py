@@ -178,6 +178,7 @@ class Traffic:
             static_loads=np.concatenate([v.static_loads for v in parts]),
             name=" + ".join(v.name for v in parts),
             blocks=parts,
+            dof_names=tuple(f"v{number}_{name}" for number, v in enumerate(parts, start=1) for name in v.coordinates),
         )
 
     def _along(self, t: np.ndarray, rate: bool) -> np.ndarray:

@@ -70,6 +70,7 @@ class LumpedVehicle:
     name: str = "lumped vehicle"
     braking: np.ndarray | None = None
     friction: tuple | None = None  # (rows (E, dofs), limits F_c (E,), stick stiffnesses (E,)): leaf springs
+    dof_names: tuple = ()  # each coordinate's name: body_B (bounce, m), pitch_B (rad), axle_A (m), from 1
     blocks: tuple = ()  # the vehicles stacked block-diagonally into this one (traffic), each its own model
 
     def __post_init__(self):
@@ -125,7 +126,13 @@ class LumpedVehicle:
             axle_offsets=[0.0],
             static_loads=[mass * gravity],
             name="single-degree-of-freedom sprung mass",
+            dof_names=("body_1",),
         )
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        """Each coordinate's name (:attr:`dof_names`, else q_1, q_2, …)."""
+        return self.dof_names or tuple(f"q_{i + 1}" for i in range(self.mass.shape[0]))
 
     @property
     def wheels(self) -> int:

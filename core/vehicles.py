@@ -177,6 +177,8 @@ def assemble(
         name=name,
         braking=None if braking is None else transform.T @ braking,
         friction=friction,
+        dof_names=tuple(f"{'body' if kind == 'bounce' else kind}_{i + 1}" for j, (kind, i) in enumerate(coordinates)
+                        if articulation is None or j != index["bounce", articulation.trailer]),  # fmt: skip
     )
 
 
@@ -412,6 +414,7 @@ def scaled(v: LumpedVehicle, mass: float, bounce_frequency: float, bounce_dampin
         axle_offsets=v.axle_offsets,
         static_loads=v.static_loads * mass_factor,
         name=v.name,
+        dof_names=v.dof_names,
         braking=None if v.braking is None else v.braking * mass_factor,
         friction=None if v.friction is None else (v.friction[0], v.friction[1] * mass_factor,
                                                   v.friction[2] * stiffness_factor),  # fmt: skip

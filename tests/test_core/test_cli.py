@@ -50,7 +50,8 @@ def test_csv_has_the_contract_columns(tmp_path, capsys):
     assert main(["run", "--bump", "3", "--zeta-v", "0.1", "--tol", "0.02", "--csv", str(path)]) == 0
     with path.open() as stream:
         rows = list(csv.DictReader(stream))
-    assert list(rows[0]) == ["t", "x", "y_constant_force", "y_initial", "y_coupled", "error", "P_initial", "P_coupled"]
+    assert list(rows[0]) == ["t", "x", "y_constant_force", "y_initial", "y_coupled", "error", "P_initial", "P_coupled",
+                             "acc_body_1"]  # then what the vehicle feels, coordinate by coordinate (issue 26)
     expected = simulate(Case(bump=3, zeta_v=0.1), tol=0.02)
     assert len(rows) == len(expected.t)
     middle = len(rows) // 2

@@ -75,6 +75,7 @@ def _reference(case: Case, end: float):
 
     def at(times):
         deflection, loads = np.empty(len(times)), np.empty(len(times))
+        accelerations = np.empty((dofs, len(times)))
         for i, time in enumerate(times):
             for start, stop, solution, flies in pieces:
                 if start <= time <= stop:
@@ -82,6 +83,8 @@ def _reference(case: Case, end: float):
                     break
             deflection[i] = np.sin(modes * np.pi / 2) @ values[:modes_count] / y_static
             loads[i] = 0.0 if in_the_air else max(raw_load(time, values)[0], 0.0)
+            accelerations[:, i] = motion(time, values, in_the_air)[2 * modes_count + dofs :]
+        at.accelerations = accelerations
         return deflection, loads
 
     return at, flights
@@ -108,6 +111,11 @@ def test_a_step_throws_the_wheel_off_the_road_as_an_independent_solve_says(vehic
         assert abs(start - expected_start) < 2e-3 and abs(end - expected_end) < 2e-3
     airborne = (result.t > found[0][0] + 1e-3) & (result.t < found[0][1] - 1e-3)
     assert airborne.any() and np.all(result.load_coupled[0][airborne] == 0)
+    felt = result.vehicle_accelerations()  # what the vehicle feels, body (and axle) by name
+    assert [row["name"] for row in result.acceleration_summary()] == [f"acc_{name}" for name in
+                                                                      case.vehicle_model().coordinates]  # fmt: skip
+    for row, expected in zip(felt, at.accelerations, strict=True):
+        assert np.max(np.abs(row - expected)) < 5e-3 * np.max(np.abs(expected))
     assert result.lift_off and static > 0
 
 
