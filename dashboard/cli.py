@@ -580,6 +580,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_case_options(run)
     run.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
+    run.add_argument("--vehicle-response", action="store_true",
+                     help="with --json: the spectra of the vehicle's accelerations while its first axle is on the "
+                     "bridge, with the bridge's frequencies (vehicle_spectra)")  # fmt: skip
     run.add_argument("--realisations", type=_realisations, default=None, metavar="N",
                      help="Monte Carlo: N roughness realisations, seeds S…S+N−1; prints the distribution of σ_ε "
                      "and max|ε|, and --csv writes one row per realisation [default: %(default)s]")  # fmt: skip
@@ -617,6 +620,17 @@ def build_parser() -> argparse.ArgumentParser:
                        "vehicle's rear axle to the next one's front axle); the table gains gap_m")  # fmt: skip
     study.add_argument("--gap-m", default=None, metavar="VALUES",
                        help="with --platoon: the gaps, values as for --alpha")  # fmt: skip
+    study.add_argument("--stiffness-loss", default=None, metavar="VALUES",
+                       help="the drive-by study: a damaged zone (--damage-at, --damage-length) losing each of these "
+                       "fractions of its EI; the table gives the bridge's true first frequency and the one read from "
+                       "the vehicle's acceleration spectrum (docs/beyond-the-paper.md)")  # fmt: skip
+    study.add_argument("--damage-at", type=_number, default=None, metavar="X",
+                       help="with --stiffness-loss: the damaged zone's centre (m from the entry)")
+    study.add_argument("--damage-length", type=_number, default=None, metavar="M",
+                       help="with --stiffness-loss: the damaged zone's length (m)")
+    study.add_argument("--read-from", default=None, metavar="NAME",
+                       help="with --stiffness-loss: the acceleration read, e.g. acc_axle_1 [default: the first axle's, "
+                       "else the body's]")  # fmt: skip
     study.add_argument("--fatigue", type=_effect, action="append", default=[], metavar="KIND@X",
                        help="fatigue at a section, repeatable: the table gains KIND@X_fatigue_m3 and _m5, the "
                        "fatigue amplification for S–N slopes 3 and 5")  # fmt: skip
@@ -849,6 +863,8 @@ def _sweep(args) -> int:
     base = base.replace(**{name: float(column[0]) for name, column in physical.items()})
     if args.platoon is not None or args.gap_m is not None:
         return _platoon_study(args, base, values)
+    if any(getattr(args, name) is not None for name in ("stiffness_loss", "damage_at", "damage_length", "read_from")):
+        return _drive_by_study(args, base, values)
     started = time.perf_counter()
     # sweep() checks every value of every axis before it solves any case
     with study_client(args.workers, args.scheduler) as client:
@@ -884,6 +900,51 @@ def _platoon_study(args, base: Case, values: dict) -> int:
         write_atomically(args.csv, table.to_csv)
     emit(format_sweep(table, seconds, args.csv))
     return 0 if table["converged"].all() else EXIT_NOT_CONVERGED
+
+
+def spectra_summary(result) -> dict:
+    """The vehicle's acceleration spectra for JSON, with the bridge's frequencies to mark on them."""
+    from core.driveby import spectrum
+
+    seen = spectrum(result)
+    return {"frequency_hz": seen.frequencies_hz.tolist(),
+            "amplitude": {name: values.tolist() for name, values in seen.amplitudes.items()},
+            "bridge_frequencies_hz": (result.crossing.bridge.frequencies / (2 * math.pi)).tolist(),
+            "window_s": seen.window_s, "resolution_hz": seen.resolution_hz,
+            "how": "amplitude of the FFT of each acceleration (mean removed, Hann window, zero-padded 16 times) while "
+                   "the first axle is on the bridge"}  # fmt: skip
+
+
+def _drive_by_study(args, base: Case, values: dict) -> int:
+    """The drive-by study: the bridge's first frequency, true and as the passing vehicle reads it, as a damaged
+    zone loses stiffness (each other parameter at one value)."""
+    from core.driveby import drive_by
+    from core.sweep import parse_values
+
+    missing = [option for option, name in (("--stiffness-loss", "stiffness_loss"), ("--damage-at", "damage_at"),
+                                           ("--damage-length", "damage_length")) if getattr(args, name) is None]
+    if missing:
+        raise ValueError(f"the drive-by study needs --stiffness-loss VALUES, --damage-at X and --damage-length M; "
+                         f"give {', '.join(missing)}")  # fmt: skip
+    stepped = [name for name, column in values.items() if len(column) > 1]
+    if stepped:
+        raise ValueError(f"the drive-by study steps the stiffness loss alone; give {stepped[0]} one value")
+    losses = parse_values("--stiffness-loss", args.stiffness_loss)
+    if len(losses) > 200:
+        raise ValueError(f"--stiffness-loss gives {len(losses)} values; at most 200 are accepted")
+    rows = drive_by(base, losses, args.damage_at, args.damage_length, args.read_from,
+                    progress=_progress_bar(sys.stderr))  # fmt: skip
+    names = ("stiffness_loss", "true_hz", "identified_hz", "resolution_hz", "converged")
+    if args.csv is not None:
+        write_atomically(args.csv, lambda stream: stream.write(",".join(names) + "\n" + "".join(
+            ",".join(str(row[n]).lower() if n == "converged" else f"{row[n]:.10g}" for n in names) + "\n"
+            for row in rows)))  # fmt: skip
+    lines = [f"Drive-by: damage {args.damage_length:g} m long at {args.damage_at:g} m; the frequency read is the "
+             f"largest spectral peak near the designed {base.omega_1 / (2 * math.pi):.4g} Hz, to about "
+             f"{rows[0]['resolution_hz']:.3g} Hz (1/T, T the crossing time)", "loss   true f₁ (Hz)   read (Hz)"]
+    lines += [f"{row['stiffness_loss']:5.2f}  {row['true_hz']:12.4f}  {row['identified_hz']:10.4f}" for row in rows]
+    emit("\n".join(lines))
+    return 0 if all(row["converged"] for row in rows) else EXIT_NOT_CONVERGED
 
 
 def _physical_axes(args, base: Case, values: dict) -> dict[str, np.ndarray]:
@@ -944,6 +1005,8 @@ def refuse_cluster_without_study(args) -> None:
 
 
 def _run(args) -> int:
+    if args.vehicle_response and not args.json:
+        raise ValueError("--vehicle-response adds the spectra to the JSON: give --json too")
     case = case_from_args(args)
     refuse_cluster_without_study(args)
     if args.realisations > 1:
@@ -955,6 +1018,8 @@ def _run(args) -> int:
         summary = {**result.summary(), "traffic": traffic_summary(result),
                    "fatigue": [ranges.summary() for ranges in fatigue_of(result, args)],
                    "scenario": scenario_of(result.case, args), "version": __version__}  # fmt: skip
+        if args.vehicle_response:
+            summary["vehicle_spectra"] = spectra_summary(result)
         emit(json.dumps(summary, indent=2, ensure_ascii=False))
     else:
         emit(format_summary(result, fatigue_of(result, args)))

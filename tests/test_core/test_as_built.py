@@ -214,3 +214,29 @@ def test_effects_on_a_span_on_bearings_follow_the_springs():
     assert np.max(np.abs(reaction.coupled - k * at_bearing.coupled)) < 1e-9 * np.max(np.abs(reaction.coupled))
     assert reaction.peak("quasi_static") == pytest.approx(case.vehicle_model().weight, rel=1e-9)
     assert moment.daf("coupled") > 1
+
+
+def test_the_drive_by_study_reads_the_frequency_falling_as_damage_grows(capsys, tmp_path):
+    from core.driveby import drive_by
+    from dashboard.cli import main
+
+    base = Case(vehicle="quarter-car", modes=5, alpha=0.02).with_own_vehicle()  # its body at 2 Hz, its axle at 13
+    rows = drive_by(base, [0.0, 0.3, 0.6], 20.0, 8.0)
+    true = [row["true_hz"] for row in rows]
+    read = [row["identified_hz"] for row in rows]
+    assert true[0] == pytest.approx(OMEGA / (2 * np.pi), rel=1e-6) and true == sorted(true, reverse=True)
+    assert read == sorted(read, reverse=True) and read[0] > read[-1] + 0.4
+    for row in rows:  # within the resolution 1/T of the truth
+        assert abs(row["identified_hz"] - row["true_hz"]) < row["resolution_hz"]
+    csv = tmp_path / "drive-by.csv"
+    assert main(["sweep", "--vehicle", "quarter-car", "--alpha", "0.02", "--modes", "5", "--stiffness-loss",
+                 "0,0.3,0.6", "--damage-at", "20", "--damage-length", "8", "--csv", str(csv)]) == 0  # fmt: skip
+    assert "Drive-by: damage 8 m long at 20 m" in capsys.readouterr().out
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "stiffness_loss,true_hz,identified_hz,resolution_hz,converged" and len(lines) == 4
+    assert float(lines[3].split(",")[2]) == pytest.approx(read[2], rel=1e-9)
+    assert "give --damage-at, --damage-length" in refusal(capsys, "sweep", "--stiffness-loss", "0.5")
+    assert main(["run", "--vehicle", "quarter-car", "--json", "--vehicle-response"]) == 0
+    spectra = json.loads(capsys.readouterr().out)["vehicle_spectra"]
+    assert set(spectra["amplitude"]) == {"acc_body_1", "acc_axle_1"} and spectra["bridge_frequencies_hz"][0] > 3
+    assert "--vehicle-response adds the spectra to the JSON" in refusal(capsys, "run", "--vehicle-response")

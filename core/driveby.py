@@ -1,0 +1,92 @@
+"""What a passing vehicle tells of the bridge ("drive-by" monitoring): spectra of its accelerations, and the
+bridge's first frequency read from them as damage grows.
+
+The frequency is picked as the largest peak of the acceleration's amplitude spectrum (a Hann window over the
+time the vehicle's first axle is on the bridge, zero-padded PADDING times, so the peak is found between the
+transform's bins) within SEARCH of the bridge's first frequency as designed. The window lasts the crossing time
+T = L/V, so two frequencies closer than about 2/T (the Hann window's main lobe) cannot be told apart and the
+identified one carries an uncertainty of the order of 1/T: a slower crossing resolves more finely. The
+vehicle's own frequencies should lie outside the band, or they are what is read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .beam import BeamAsBuilt, damage
+from .validation import check_number
+
+PADDING = 16
+SEARCH = (0.6, 1.25)  # the band searched, as fractions of the bridge's first frequency as designed
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """Amplitude spectra of a crossing's vehicle accelerations over the time its first axle is on the bridge."""
+
+    frequencies_hz: np.ndarray
+    amplitudes: dict  # coordinate name → |FFT| (same units as the acceleration, per window)
+    window_s: float
+
+    @property
+    def resolution_hz(self) -> float:
+        """1/T: the spacing of the transform's own bins, and the order of the identification's uncertainty."""
+        return 1.0 / self.window_s
+
+    def peak(self, name: str, low_hz: float, high_hz: float) -> float:
+        """The frequency (Hz) of the largest amplitude of ``name`` between ``low_hz`` and ``high_hz``."""
+        inside = (self.frequencies_hz >= low_hz) & (self.frequencies_hz <= high_hz)
+        if not inside.any():
+            raise ValueError(f"no spectral line between {low_hz:.3g} and {high_hz:.3g} Hz")
+        amplitudes = self.amplitudes[name][inside]
+        return float(self.frequencies_hz[inside][int(np.argmax(amplitudes))])
+
+
+def spectrum(result) -> Spectrum:
+    """The spectra of ``result``'s vehicle accelerations while its first axle is on the bridge."""
+    crossing = result.crossing
+    on = (result.x >= 0) & (result.x <= crossing.bridge.span)
+    if on.sum() < 8:
+        raise ValueError("the first axle is on the bridge for fewer than 8 samples: no spectrum can be read")
+    t = result.t[on]
+    dt = float(t[1] - t[0])
+    window = np.hanning(len(t))
+    size = PADDING * len(t)
+    frequencies = np.fft.rfftfreq(size, dt)
+    amplitudes = {}
+    for name, values in zip(crossing.vehicle.coordinates, result.vehicle_accelerations(), strict=True):
+        signal = values[on] - np.mean(values[on])
+        amplitudes[f"acc_{name}"] = np.abs(np.fft.rfft(window * signal, size)) * 2 / window.sum()
+    return Spectrum(frequencies, amplitudes, float(t[-1] - t[0]))
+
+
+def drive_by(case, losses, at_m: float, length_m: float, coordinate: str | None = None, progress=None):
+    """The drive-by study: for each stiffness loss of a damaged zone ``length_m`` long centred at ``at_m``, the
+    bridge's true first frequency (Hz) and the one read from the vehicle's acceleration ``coordinate`` (default:
+    its first axle's, else its body's), with the resolution 1/T; one crossing each."""
+    from .simulate import simulate
+
+    losses = np.atleast_1d(np.asarray(losses, dtype=float))
+    check_number("damage length", length_m, 0, case.span, low_open=True)
+    names = case.vehicle_model().coordinates
+    if coordinate is None:
+        coordinate = "acc_axle_1" if "axle_1" in names else f"acc_{names[0]}"
+    if coordinate.removeprefix("acc_") not in names:
+        raise ValueError(f"coordinate = {coordinate!r} is not one of {', '.join('acc_' + n for n in names)}")
+    designed = case.omega_1 / (2 * np.pi)
+    rows = []
+    for done, loss in enumerate(losses, start=1):
+        supports = case.as_built.supports if case.as_built is not None else ()
+        built = BeamAsBuilt(supports, (damage(at_m - length_m / 2, at_m + length_m / 2, float(loss)),))
+        damaged = case.replace(as_built=built)
+        result = simulate(damaged)
+        seen = spectrum(result)
+        true = float(result.crossing.bridge.frequencies[0] / (2 * np.pi))
+        rows.append({"stiffness_loss": float(loss), "true_hz": true,
+                     "identified_hz": seen.peak(coordinate, SEARCH[0] * designed, SEARCH[1] * designed),
+                     "resolution_hz": seen.resolution_hz, "converged": result.converged})  # fmt: skip
+        if progress is not None:
+            progress(done, len(losses))
+    return rows
