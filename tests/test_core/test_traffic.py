@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from refusals import refusal
 from scipy import linalg
 
 from core import Case
@@ -120,7 +121,7 @@ def test_traffic_from_both_ends_needs_a_level_road():
         in_traffic(bridge, traffic, Step(0.01))
 
 
-def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path):
+def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path, capsys):
     import json
     import subprocess
     import sys
@@ -152,8 +153,7 @@ def test_the_command_line_runs_a_platoon_and_a_braking_truck(tmp_path):
                        (["--platoon", "30", "--gap-m", "5"], "platoon = 30 is out of range"),
                        (["--platoon", "2", "--gap-m", "-1"], "gap_m = -1 is out of range"),
                        (["--acceleration", "-12"], "acceleration_m_per_s2 = -12 is out of range")):  # fmt: skip
-        refused = vbi(*bad)
-        assert refused.returncode == 2 and words in refused.stderr, refused.stderr
+        assert words in refusal(capsys, "run", *bad, process=bad == ["--platoon", "2"])
 
 
 def _traffic_scenario(entries, **extra):

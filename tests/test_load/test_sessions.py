@@ -15,7 +15,7 @@ from core import Case, simulate
 
 pytestmark = pytest.mark.load
 
-SESSIONS, UPDATES = 10, 10
+SESSIONS, UPDATES = 10, 6  # 6 of α each: cross-talk would show in any; more only lengthens the suite
 ALPHAS = np.round(np.linspace(0.05, 0.24, UPDATES), 3)
 
 
@@ -24,7 +24,7 @@ def gamma_of(index: int) -> float:
 
 
 def drive(server: Server, index: int) -> tuple[list[float], list[float]]:
-    """Open a session, give it its own γ, step α 10 times; the latencies and the σ_ε the gauge showed."""
+    """Open a session, give it its own γ, step α UPDATES times; the latencies and the σ_ε the gauge showed."""
     session = Session(server.url)
     try:
         session.set("Frequency ratio", gamma_of(index))
