@@ -12,6 +12,8 @@ from .effects import HISTORIES
 from .guideline import THRESHOLD, Guideline
 from .plausibility import case_warnings
 
+LARGE_ERROR = 0.5  # a σ_ε above this is explained in words (issue 25)
+
 
 def error_measures(t: np.ndarray, error: np.ndarray):
     """max|ε| and σ_ε of ``error`` sampled at ``t`` over the whole of ``t``.
@@ -190,11 +192,32 @@ class Result:
                 notes.append(f"Vehicle(s) {', '.join(map(str, unmodelled))} brake or accelerate without their bodies' "
                              "heights (cg_height_m): kinematics only, no load transfer between axles.")  # fmt: skip
             notes.append("The braking forces on the deck itself (longitudinal) are not modelled.")
+        if self.std_error > LARGE_ERROR:
+            notes.append(self._why_so_large())
         if self.case is not None:
             notes.extend(case_warnings(self.case))
         if self.guideline is not None and not self.guideline.in_studied_range:
             notes.append("Outside the paper's studied ranges: " + "; ".join(self.guideline.outside) + ".")
         return tuple(notes)
+
+    def _why_so_large(self) -> str:
+        """Why σ_ε is so large, in plain words."""
+        case, causes = self.case, []
+        if case is not None:
+            if case.bump:
+                causes.append(f"the {abs(case.step_height) * 1000:.0f} mm step at the entry")
+            if case.exit_step:
+                causes.append("the exit joint")
+            if case.roughness != "none" or case.measured_profile is not None:
+                causes.append("the road's roughness")
+        cause = " and ".join(causes) if causes else "the vehicle's own vibration"
+        return (f"Why is σ_ε {100 * self.std_error:.0f} %? {cause[0].upper() + cause[1:]} sets the vehicle bouncing, "
+                "so its wheel loads swing by as much as its weight, on a rigid road and on the bridge alike; the "
+                "bridge's own motion shifts those swings, and ε(t) measures that shift against y_st, the deflection "
+                "under the weight alone"
+                + ("; and the paper's model keeps each tyre on the road, so a wheel that should fly pulls the road "
+                   "down (try lift-off contact)" if self.contact == "two-way" and self.lift_off else "")
+                + " (docs/beyond-the-paper.md, σ_ε against h_s).")  # fmt: skip
 
     def histories(self) -> dict[str, np.ndarray]:
         """Time histories by column name: t, x, the three deflections, ε and the wheel loads (N)."""

@@ -177,3 +177,13 @@ def test_a_braking_platoon_over_a_step_flies_and_lands_wheel_by_wheel():
     for wheel, start, end in result.flights:
         airborne = (result.t > start + 1e-3) & (result.t < end - 1e-3)
         assert np.all(result.load_coupled[wheel][airborne] == 0)
+
+
+def test_a_huge_error_is_explained_in_plain_words():
+    step = simulate(Case(bump=5.0))
+    (why,) = [note for note in step.warnings if note.startswith("Why is σ_ε")]
+    assert "The 40 mm step at the entry sets the vehicle bouncing" in why and "try lift-off contact" in why
+    lifted = simulate(Case(bump=5.0, contact="lift-off"))
+    (why,) = [note for note in lifted.warnings if note.startswith("Why is σ_ε")]
+    assert "try lift-off" not in why
+    assert not any(note.startswith("Why") for note in simulate(Case()).warnings)  # 5 %: nothing to explain
