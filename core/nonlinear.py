@@ -40,6 +40,14 @@ def pulls(loads: np.ndarray) -> bool:
     return bool(np.min(loads) < 0)
 
 
+def left_the_road(contact: str, flights, coupled: np.ndarray, initial: np.ndarray) -> bool:
+    """Whether a tyre left the road: it flew (lift-off contact), or a wheel load, coupled or on the rigid road,
+    went below zero (two-way contact, where a real tyre would have left it)."""
+    if contact == "lift-off":
+        return bool(flights)
+    return pulls(coupled) or pulls(initial)
+
+
 def substeps(vehicle, dt: float) -> int:
     """Runge–Kutta steps per sample interval ``dt`` (s) for ``vehicle``."""
     stiffness = vehicle.total_stiffness()

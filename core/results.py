@@ -149,9 +149,9 @@ class Result:
     def lift_off(self) -> bool:
         """A tyre leaves the road: it flew (lift-off contact), or its load goes negative (two-way contact, where
         a real tyre would have left the road)."""
-        if self.contact == "lift-off":
-            return bool(self.flights)
-        return bool(np.min(self.load_coupled) < 0 or np.min(self.load_initial) < 0)
+        from .nonlinear import left_the_road
+
+        return left_the_road(self.contact, self.flights, self.load_coupled, self.load_initial)
 
     def flight_summary(self) -> list[dict]:
         """Each flight of the coupled run: the wheel (from 1), when it leaves and lands (s; inf if it is still

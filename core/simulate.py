@@ -142,6 +142,7 @@ def solve_crossings(
     else:
         solutions = solve_monolithic(grid)
     flights = [() for _ in crossings]
+    resolved = False
     for i, crossing in enumerate(grid.crossings):  # the vehicle as it is, where it is not linear
         linear = crossing.vehicle.friction is None
         if not crossing.nonlinear or linear and not (nonlinear.pulls(grid.initial_loads[i])
@@ -150,6 +151,8 @@ def solve_crossings(
         two_way = solutions[i].loads  # the iteration starts from it, clipped at 0
         grid.initial_loads[i], solutions[i], flights[i] = nonlinear.solve(grid.take(np.array([i])), tol,
                                                                           max_iterations, two_way)  # fmt: skip
+        resolved = True
+    if resolved:  # the initial loads changed: their modal states once, for the whole batch
         states["initial"] = grid.modal_states(grid.initial_loads)
     y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     loads = {"constant_force": static_loads, "initial": grid.initial_loads}
@@ -203,8 +206,8 @@ class SolvedBatch:
         """Whether a tyre of each case left the road (lift-off contact) or pulled it down (two-way contact), as
         :attr:`core.results.Result.lift_off` says."""
         flights = self.flights or [()] * len(self.solutions)
-        return np.array([bool(flown) if crossing.contact == "lift-off" else
-                         bool(nonlinear.pulls(solution.loads) or nonlinear.pulls(initial))
+        on = self.on
+        return np.array([nonlinear.left_the_road(crossing.contact, flown, solution.loads[:, on], initial[:, on])
                          for crossing, solution, initial, flown in zip(self.grid.crossings, self.solutions,
                                                                        self.grid.initial_loads, flights, strict=True)])
 

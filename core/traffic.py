@@ -328,12 +328,7 @@ def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(
     from .effects import parse_effects
     from .sweep import NONDIMENSIONAL, SweepTable, effect_columns
 
-    gaps = np.atleast_1d(np.asarray(gaps, dtype=float))
-    if not 1 <= len(gaps) <= MAX_GAPS:
-        raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
-    for gap in (gaps.min(), gaps.max()):
-        check_number("gap_m", float(gap), 0, MAX_GAP)
-        platoon(case, count, float(gap))  # the platoon is checked before anything is solved
+    gaps = check_platoon_study(case, count, gaps)
     effects = parse_effects(effects)
     names = list(PLATOON_ROWS) + [name for effect in effects for name in effect_columns(effect)]
     chunks = [gaps[i : i + GAPS_PER_TASK] for i in range(0, len(gaps), GAPS_PER_TASK)]
@@ -362,6 +357,17 @@ def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(
     for name in ("iterations", "window_passes"):
         columns[name] = columns[name].astype(np.int64)
     return SweepTable(columns, complete, len(gaps))
+
+
+def check_platoon_study(case, count: int, gaps) -> np.ndarray:
+    """The platoon study's gaps (m), checked with its platoon before anything is solved (raises ValueError)."""
+    gaps = np.atleast_1d(np.asarray(gaps, dtype=float))
+    if not 1 <= len(gaps) <= MAX_GAPS:
+        raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
+    for gap in (gaps.min(), gaps.max()):
+        check_number("gap_m", float(gap), 0, MAX_GAP)
+        platoon(case, count, float(gap))
+    return gaps
 
 
 def platoon_rows(case, count: int, gaps, tol, effects) -> list[dict]:

@@ -40,6 +40,7 @@ from dashboard.summaries import (
     format_sweep,
     traffic_summary,
 )
+from dashboard.text import shorten
 
 EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_INTERRUPTED = 1, 2, 3, 130
 CASE_FIELDS = NONDIMENSIONAL  # the paper's six, in its order
@@ -435,11 +436,7 @@ def _damage(text: str) -> tuple[float, float, float]:
             raise ValueError
         return tuple(float(part) for part in parts)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{shorten_text(text)!r} is not FROM:TO:LOSS, e.g. 19.5:20.5:0.5") from None
-
-
-def shorten_text(text: str, most: int = 40) -> str:
-    return text if len(text) <= most else text[: most - 1] + "…"
+        raise argparse.ArgumentTypeError(f"{shorten(text, 40)!r} is not FROM:TO:LOSS, e.g. 19.5:20.5:0.5") from None
 
 
 def beam_command(case: Case) -> list[str]:

@@ -309,15 +309,10 @@ class PlatoonStudy(_Study):
         return parse_effects([f"{explorer.effect_kind}@{explorer.effect_x!r}"])[0].label
 
     def _size(self, values, base) -> int:
-        from core.traffic import MAX_GAPS, platoon
+        from core.traffic import check_platoon_study
 
-        gaps = values["gap_m"]
-        if not 1 <= len(gaps) <= MAX_GAPS:
-            raise ValueError(f"the platoon study has {len(gaps)} gaps; expected 1 to {MAX_GAPS}")
-        for gap in (gaps.min(), gaps.max()):
-            platoon(base, self.count, float(gap))
         self._effect()
-        return len(gaps)
+        return len(check_platoon_study(base, self.count, values["gap_m"]))
 
     def _solve(self, values, base, progress, cancelled, engine):
         from core.traffic import platoon_study
