@@ -156,13 +156,6 @@ class Case:
             shares = np.atleast_1d(np.asarray(self.spans, dtype=float))
             ends = self.span * np.concatenate([[0.0], np.cumsum(shares)]) / shares.sum()  # spans not yet normalised
             self.as_built.check(ends)
-            elastic = {s.x for s in self.as_built.supports if s.vertical_stiffness is not None}
-            for height, where, name in ((self.bump, 0.0, "the step at entry"), (self.exit_step, self.span,
-                                                                                 "the exit joint")):  # fmt: skip
-                if height and any(abs(x - where) <= 1e-6 * self.span for x in elastic):
-                    raise ValueError(f"{name} is over an elastic bearing, where the tyre damper's impulse would load "
-                                     "the bridge itself, which is not modelled yet: make that bearing rigid or drop "
-                                     "the step")  # fmt: skip
             if self.as_built.uniform_and_pinned:
                 object.__setattr__(self, "as_built", None)  # the reference beam itself
         spans = tuple(self.spans) if isinstance(self.spans, (tuple, list)) else (self.spans,)

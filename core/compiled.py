@@ -758,16 +758,18 @@ def _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, cont
 def _step(w, rise, tau, k, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct, static, lift_off, loads, raw):
     """Wheel ``w`` meets a sudden ``rise`` of the road at ``tau``: its spring sees it at once, and its damper's
     impulse c_t·rise jolts the vehicle, when the tyre is on the road and the impulse pushes (or always, with
-    two-way contact)."""
+    two-way contact); returns whether it did."""
     offset[w] += rise
     _tyre_forces(tau, k, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, loads, raw)
-    if not lift_off or (rise > 0 and raw[w] > 0):
-        dofs = q.shape[0]
-        for d in range(dofs):
-            total = 0.0
-            for e in range(dofs):
-                total += m_inv[d, e] * contact[w, e]
-            v[d] += total * ct[w] * rise
+    if lift_off and not (rise > 0 and raw[w] > 0):
+        return False
+    dofs = q.shape[0]
+    for d in range(dofs):
+        total = 0.0
+        for e in range(dofs):
+            total += m_inv[d, e] * contact[w, e]
+        v[d] += total * ct[w] * rise
+    return True
 
 
 @_interruptible
@@ -779,8 +781,9 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
     damper's impulse c_t Δu applied there when the tyre is on the road and it pushes; a dip's would pull);
     friction elements return-mapped after each substep. Returns the wheel loads (W, n), clipped at 0 with
     ``lift_off``, and the flights (F, 3): wheel, start and end, each end found between substeps where the
-    unclipped load crosses 0 (linearly); whether more than ``max_flights`` happened; and the vehicle's
-    accelerations q̈ (D, n) at the samples, its own ``forces`` (D, n) included."""
+    unclipped load crosses 0 (linearly); whether more than ``max_flights`` happened; the vehicle's
+    accelerations q̈ (D, n) at the samples, its own ``forces`` (D, n) included; and whether each step's damper
+    impulse was applied (E,), which the bridge then feels too where it moves at the step."""
     wheels, n = u.shape
     dofs = m_inv.shape[0]
     q, v, z = np.zeros(dofs), np.zeros(dofs), np.zeros(rows.shape[0])
@@ -794,9 +797,10 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
             np.empty((4, dofs)))  # fmt: skip
     now_loads, now_raw = np.empty(wheels), np.empty(wheels)
     event = 0
+    applied = np.zeros(len(event_times), dtype=np.bool_)
     while event < len(event_times) and event_times[event] <= t[0]:  # steps met at the start
-        _step(event_wheels[event], event_rises[event], t[0], 0, t, u, u_rate, offset, q, v, m_inv, contact, kt, ct,
-              static, lift_off, now_loads, now_raw)  # fmt: skip
+        applied[event] = _step(event_wheels[event], event_rises[event], t[0], 0, t, u, u_rate, offset, q, v, m_inv,
+                               contact, kt, ct, static, lift_off, now_loads, now_raw)  # fmt: skip
         event += 1
     _tyre_forces(t[0], 0, t, u, u_rate, offset, q, v, contact, kt, ct, static, lift_off, now_loads, now_raw)
     loads[:, 0] = now_loads
@@ -821,8 +825,8 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
                     _rk4(a, when, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static,
                          rows, limits, stick, forces, lift_off, work)  # fmt: skip
                     a = when
-                _step(event_wheels[event], event_rises[event], a, k, t, u, u_rate, offset, q, v, m_inv, contact, kt,
-                      ct, static, lift_off, now_loads, now_raw)  # fmt: skip
+                applied[event] = _step(event_wheels[event], event_rises[event], a, k, t, u, u_rate, offset, q, v,
+                                       m_inv, contact, kt, ct, static, lift_off, now_loads, now_raw)  # fmt: skip
                 event += 1
             if b > a:
                 _rk4(a, b, k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static, rows,
@@ -856,7 +860,7 @@ def nonlinear_vehicle(t, u, u_rate, m_inv, stiffness, damping, contact, kt, ct, 
         _vehicle_slope(t[k + 1], k, t, u, u_rate, offset, q, v, z, m_inv, stiffness, damping, contact, kt, ct, static,
                        rows, limits, stick, forces, lift_off, work[0], work[1], work[2],
                        accelerations[:, k + 1])  # fmt: skip
-    return loads, flights[:count], overflow, accelerations
+    return loads, flights[:count], overflow, accelerations, applied
 
 
 def warm() -> None:

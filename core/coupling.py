@@ -370,6 +370,10 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
         jump = np.zeros(size)
         jump[2 * modes + dofs :] = vehicle.entry_velocity(rise)
         _event(t, time, jump, jumps, inside)
+    for time, bridge_jump in grid.step_impulses(0):  # over an elastic bearing the bridge feels the impulse too
+        jump = np.zeros(size)
+        jump[modes : 2 * modes] = bridge_jump
+        _event(t, time, jump, jumps, inside)
     if crossing.traffic is not None and crossing.traffic.transfers_load:  # the braking switches off: no jump
         for time in crossing.traffic.stop_times():
             _event(t, time, np.zeros(size), jumps, inside)

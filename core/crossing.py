@@ -11,7 +11,7 @@ import numpy as np
 
 from . import compiled
 from .batch import Memo, stack
-from .bridge import ModalBridge, modal_recursion
+from .bridge import ModalBridge, modal_recursion, mode_poles
 from .profile import Smooth, exit_step
 from .validation import check_number
 from .vehicle import LumpedVehicle, RoadLoads
@@ -415,6 +415,7 @@ class Grid:
         self.elevation_rate = rates * _per_profile(profiles, self.positions, "slope")
         self.road_loads = RoadLoads([c.vehicle for c in self.crossings], self.dt)
         self.initial_loads = self._initial_loads()
+        self.impulse_states = self._impulse_states()
 
     @classmethod
     def of(cls, crossings, time_step: float | None = None) -> Grid:
@@ -450,6 +451,8 @@ class Grid:
         for name in ("t", "dt", "positions", "shapes", "shape_rates", "point_shape", "modal_masses",
                      "elevation", "elevation_rate", "initial_loads"):  # fmt: skip
             setattr(taken, name, getattr(self, name)[members])
+        if self.impulse_states is not None:
+            taken.impulse_states = tuple(part[members] for part in self.impulse_states)
         taken.road_loads = self.road_loads.take(members)
         taken.bridge_recursion = tuple(part[members] for part in self.bridge_recursion)
         return taken
@@ -469,6 +472,11 @@ class Grid:
     def steps(self, case: int) -> tuple[np.ndarray, list[tuple[float, int, float]]]:
         """Case ``case``'s road as a continuous elevation (W, n) and its sudden steps (time, wheel, rise): the
         entry step and the exit joint, met by each wheel at its own time, generally between samples."""
+        continuous, events = self._steps(case)
+        return continuous, [event[:3] for event in events]
+
+    def _steps(self, case: int) -> tuple[np.ndarray, list[tuple[float, int, float, float]]]:
+        """:meth:`steps`, each step with where it is (x, m)."""
         crossing, positions = self.crossings[case], self.positions[case]
         continuous = self.elevation[case].copy()
         events = []
@@ -477,8 +485,53 @@ class Grid:
                                    (joint, at, crossing.exit_times())):  # fmt: skip
             if rise:
                 continuous -= rise * (positions >= where)
-                events += [(float(time), wheel, float(rise)) for wheel, time in enumerate(times) if np.isfinite(time)]
+                events += [(float(time), wheel, float(rise), where) for wheel, time in enumerate(times)
+                           if np.isfinite(time)]  # fmt: skip
         return continuous, sorted(events)
+
+    def step_impulses(self, case: int, applied=None) -> list[tuple[float, np.ndarray]]:
+        """The modal velocity jumps (time, Δq̇ (modes,)) that case ``case``'s steps give the bridge: each
+        tyre damper's impulse c_t·rise, at the step, in every mode that moves there. Zero over rigid
+        supports (the modes vanish there); over an elastic bearing the bridge feels it. ``applied`` (one
+        flag per step of :meth:`steps`) keeps those the vehicle received (a tyre in the air receives none)."""
+        crossing = self.crossings[case]
+        bridge, damping = crossing.bridge, crossing.vehicle.tyre_damping
+        jumps = []
+        for i, (time, wheel, rise, where) in enumerate(self._steps(case)[1]):
+            jump = damping[wheel] * rise * bridge.shape(np.array([where]))[:, 0] / bridge.modal_masses
+            if np.any(jump != 0) and time <= self.t[case, -1] and (applied is None or applied[i]):
+                jumps.append((time, jump))
+        return jumps
+
+    def _impulse_states(self, applied=None):
+        """The bridge's modal response (q, q̇), each (B, modes, n), to its steps' impulses (:meth:`step_impulses`;
+        ``applied``: None, or a flag sequence or None per case), exactly at the samples; None when no step is
+        over a support that moves."""
+        applied = applied if applied is not None else [None] * len(self)
+        every = [self.step_impulses(b, applied[b]) for b in range(len(self))]
+        if not any(every):
+            return None
+        q = np.zeros(self.shapes.shape[:2] + self.t.shape[1:])
+        q_rate = np.zeros_like(q)
+        for b, (crossing, jumps) in enumerate(zip(self.crossings, every, strict=True)):
+            first, second = mode_poles(crossing.bridge.frequencies, crossing.bridge.damping)
+            gap = (first - second)[:, None]
+            for time, jump in jumps:
+                since = self.t[b] - time
+                after = since >= 0
+                grow = [np.where(after, np.exp(pole[:, None] * np.maximum(since, 0)), 0) for pole in (first, second)]
+                q[b] += jump[:, None] * np.real((grow[0] - grow[1]) / gap)
+                q_rate[b] += jump[:, None] * np.real((first[:, None] * grow[0] - second[:, None] * grow[1]) / gap)
+        return q, q_rate
+
+    def with_impulses_applied(self, applied) -> Grid:
+        """The same grid with only the step impulses ``applied`` (None, or one flag per step, for each case)."""
+        if self.impulse_states is None or all(flags is None for flags in applied):
+            return self
+        changed = object.__new__(Grid)
+        changed.__dict__.update(self.__dict__)
+        changed.impulse_states = self._impulse_states(applied)
+        return changed
 
     def _road_initial_loads(self) -> np.ndarray:
         rise = np.array([c.profile.entry_step for c in self.crossings], dtype=float)
@@ -498,21 +551,32 @@ class Grid:
             loads = loads + self.road_loads.steps(self.t, np.broadcast_to(joints[:, :1], times.shape), exits)
         return self.road_loads(continuous, self.elevation_rate) + loads
 
-    def modal_states(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``."""
-        return compiled.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes, *self.bridge_recursion)
+    def modal_states(self, loads: np.ndarray, impulses: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``;
+        with ``impulses``, the vehicle's loads: the steps' impulses too, which the sampled loads leave out."""
+        g, q, q_rate = compiled.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes,
+                                             *self.bridge_recursion)  # fmt: skip
+        if impulses and self.impulse_states is not None:
+            q, q_rate = q + self.impulse_states[0], q_rate + self.impulse_states[1]
+        return g, q, q_rate
 
     def at_point(self, q: np.ndarray) -> np.ndarray:
         """Deflection (B, n) at the response point from modal coordinates ``q`` (B, modes, n)."""
         return np.einsum("bm,bmk->bk", self.point_shape, q)
 
     def bridge_response(self, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Deflection under the wheels, its rate, and at the response point, for ``loads`` (B, W, n) in N.
+        """Deflection under the wheels, its rate, and at the response point, for the vehicles' ``loads``
+        (B, W, n) in N, the steps' impulses included (:meth:`modal_states`).
 
         Returns arrays of shape (B, W, n), (B, W, n) and (B, n), in m and m/s.
         """
-        return compiled.bridge_responses(np.ascontiguousarray(loads, dtype=float), self.shapes, self.shape_rates,
-                                         self.point_shape, *self.bridge_recursion)  # fmt: skip
+        under, rate, point = compiled.bridge_responses(np.ascontiguousarray(loads, dtype=float), self.shapes,
+                                                       self.shape_rates, self.point_shape,
+                                                       *self.bridge_recursion)  # fmt: skip
+        if self.impulse_states is None:
+            return under, rate, point
+        more = self.wheel_response(*self.impulse_states)
+        return under + more[0], rate + more[1], point + more[2]
 
     def wheel_response(self, q: np.ndarray, q_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`bridge_response` from the modal coordinates and their rates (B, modes, n)."""

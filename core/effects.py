@@ -353,7 +353,7 @@ class Replay:
         static = np.broadcast_to(crossing.vehicle.static_loads[:, None], self.positions.shape)
         self.loads = {"coupled": np.concatenate([approach, result.load_coupled], axis=1),
                       "initial": grid.initial_loads[0], "constant_force": static}  # fmt: skip
-        self.states = {name: tuple(part[0] for part in grid.modal_states(loads[None]))
+        self.states = {name: tuple(part[0] for part in grid.modal_states(loads[None], name != "constant_force"))
                        for name, loads in self.loads.items()}  # fmt: skip
 
     def effect(self, effect) -> EffectHistory:

@@ -28,6 +28,7 @@ import numpy as np
 
 from . import compiled
 from .coupling import CoupledSolution, iterate
+from .profile import exit_step
 
 SUBSTEPS_PER_PERIOD = 32  # Runge–Kutta steps per period of the vehicle's fastest mode (stuck leaf springs too)
 MAX_SUBSTEPS = 512
@@ -38,6 +39,11 @@ MAX_FLIGHTS = 10_000
 def pulls(loads: np.ndarray) -> bool:
     """Whether any wheel load goes below zero: a tyre pulling the road down."""
     return bool(np.min(loads) < 0)
+
+
+def drops(profile) -> bool:
+    """Whether the road drops suddenly anywhere (a joint's dip): the tyre damper's impulse there would pull."""
+    return profile.entry_step < 0 or exit_step(profile)[0] < 0
 
 
 def left_the_road(contact: str, flights, coupled: np.ndarray, initial: np.ndarray) -> bool:
@@ -82,13 +88,14 @@ class VehiclePass:
         self.forces = np.ascontiguousarray(traffic.inertia_forces(self.t) if traffic is not None and
                                            traffic.transfers_load else np.zeros((dofs, len(self.t))))  # fmt: skip
         self.flights: tuple = ()
+        self.applied = np.ones(len(events), dtype=bool)  # the steps' damper impulses the last pass applied
         self.overflow = False
         self.accelerations = None
 
     def __call__(self, deflection: np.ndarray, rate: np.ndarray) -> np.ndarray:
         surface = np.ascontiguousarray(self.continuous - deflection)
         surface_rate = np.ascontiguousarray(self.rate - rate)
-        loads, flights, self.overflow, self.accelerations = compiled.nonlinear_vehicle(
+        loads, flights, self.overflow, self.accelerations, self.applied = compiled.nonlinear_vehicle(
             self.t, surface, surface_rate, *self.model, self.forces, *self.events, self.substeps, self.lift_off,
             MAX_FLIGHTS)  # fmt: skip
         self.flights = tuple((int(w), float(start), float(end)) for w, start, end in flights)
@@ -102,6 +109,11 @@ class _NonlinearGrid:
     def __init__(self, grid, vehicle_pass: VehiclePass):
         self._grid, self._pass = grid, vehicle_pass
         self.initial_loads = vehicle_pass(np.zeros_like(vehicle_pass.continuous), 0.0)[None]
+        self.initial_applied = vehicle_pass.applied
+
+    def bridge_response(self, loads: np.ndarray):
+        """The bridge's response to the last pass's loads, with the step impulses that pass applied."""
+        return self._grid.with_impulses_applied([self._pass.applied]).bridge_response(loads)
 
     def __getattr__(self, name):
         return getattr(self._grid, name)
@@ -117,8 +129,9 @@ class _NonlinearGrid:
 
 
 def solve(grid, tol: float, max_iterations: int, guess=None) -> tuple[np.ndarray, CoupledSolution, tuple]:
-    """The nonlinear vehicle's initial loads (on the undeflected road), its coupled solution and the
-    coupled run's flights, for a grid of one crossing. The iteration starts from the bridge's response to
+    """The nonlinear vehicle's initial loads (on the undeflected road), its coupled solution, the
+    coupled run's flights, and which steps' damper impulses the initial and the coupled passes applied, for
+    a grid of one crossing. The iteration starts from the bridge's response to
     ``guess`` (W, n), wheel loads near the answer (the two-way solution's, clipped at 0), else to the initial
     loads."""
     vehicle_pass = VehiclePass(grid)
@@ -136,7 +149,7 @@ def solve(grid, tol: float, max_iterations: int, guess=None) -> tuple[np.ndarray
     solution = CoupledSolution(solution.loads, solution.deflection, solution.under_wheels, solution.converged,
                                solution.iterations, solution.residuals, f"{solution.message} ({how})",
                                solution.route)  # fmt: skip
-    return initial[0], solution, vehicle_pass.flights
+    return initial[0], solution, vehicle_pass.flights, (nonlinear.initial_applied, vehicle_pass.applied)
 
 
 def vehicle_accelerations(result) -> np.ndarray:
@@ -150,4 +163,7 @@ def vehicle_accelerations(result) -> np.ndarray:
     under, under_rate, _ = grid.bridge_response(loads[None])
     vehicle_pass = VehiclePass(grid)
     vehicle_pass(under[0], under_rate[0])
+    if not vehicle_pass.applied.all() and grid.impulse_states is not None:  # the bridge felt only those applied
+        under, under_rate, _ = grid.with_impulses_applied([vehicle_pass.applied]).bridge_response(loads[None])
+        vehicle_pass(under[0], under_rate[0])
     return vehicle_pass.accelerations[:, grid.entry :]

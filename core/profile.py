@@ -5,9 +5,10 @@ equilibrium on a level road (r = 0): at the entry, or at the start of a rough
 approach (a :class:`Sampled` profile whose stations begin before x = 0). A
 profile whose height jumps at ``x = 0`` has a step at entry: the tyre rises by
 that much at once, and its damper gives the vehicle an impulse ``C_t H``
-(so a sprung mass gets ż(0+) = c_v H_s / m_v). That impulse acts at ``x = 0``,
-where the modes of a bridge supported at its ends vanish, so it puts no load
-on the bridge.
+(so a sprung mass gets ż(0+) = c_v H_s / m_v). That impulse acts at ``x = 0``:
+where the bridge rests on a rigid pin its modes vanish and it puts no load on
+the bridge; over an elastic bearing the bridge feels it too
+(:meth:`core.crossing.Grid.step_impulses`).
 """
 
 from __future__ import annotations

@@ -135,30 +135,32 @@ def solve_crossings(
     grid = Grid.of(crossings, time_step)
 
     static_loads = np.broadcast_to(grid.road_loads.static_loads[:, :, None], grid.initial_loads.shape)
-    states = {"constant_force": grid.modal_states(static_loads), "initial": grid.modal_states(grid.initial_loads)}
+    states = {"constant_force": grid.modal_states(static_loads, impulses=False),  # a force, not a tyre
+              "initial": grid.modal_states(grid.initial_loads)}
     if method == "iterative":
         initial = grid.wheel_response(*states["initial"][1:])
         solutions = couple(grid, tol, max_iterations, update, initial)
     else:
         solutions = solve_monolithic(grid)
     flights = [() for _ in crossings]
+    applied = {"initial": [None] * len(crossings), "coupled": [None] * len(crossings)}  # the steps' impulses
     resolved = False
     for i, crossing in enumerate(grid.crossings):  # the vehicle as it is, where it is not linear
         linear = crossing.vehicle.friction is None
-        if not crossing.nonlinear or linear and not (nonlinear.pulls(grid.initial_loads[i])
-                                                     or nonlinear.pulls(solutions[i].loads)):  # fmt: skip
+        if not crossing.nonlinear or linear and not (nonlinear.pulls(grid.initial_loads[i]) or nonlinear.drops(
+                crossing.profile) or nonlinear.pulls(solutions[i].loads)):  # fmt: skip
             continue  # two-way contact never pulls here: the same equations, the same answer
         two_way = solutions[i].loads  # the iteration starts from it, clipped at 0
-        grid.initial_loads[i], solutions[i], flights[i] = nonlinear.solve(grid.take(np.array([i])), tol,
-                                                                          max_iterations, two_way)  # fmt: skip
+        grid.initial_loads[i], solutions[i], flights[i], (applied["initial"][i], applied["coupled"][i]) = \
+            nonlinear.solve(grid.take(np.array([i])), tol, max_iterations, two_way)  # fmt: skip
         resolved = True
     if resolved:  # the initial loads changed: their modal states once, for the whole batch
-        states["initial"] = grid.modal_states(grid.initial_loads)
+        states["initial"] = grid.with_impulses_applied(applied["initial"]).modal_states(grid.initial_loads)
     y_constant_force, y_initial = grid.at_point(states["constant_force"][1]), grid.at_point(states["initial"][1])
     loads = {"constant_force": static_loads, "initial": grid.initial_loads}
     if effects:
         loads["coupled"] = np.stack([solution.loads for solution in solutions])
-        states["coupled"] = grid.modal_states(loads["coupled"])
+        states["coupled"] = grid.with_impulses_applied(applied["coupled"]).modal_states(loads["coupled"])
     on = slice(grid.entry, None)  # from the entry: the approach only brings the vehicle's motion to it
     y_static = np.array([crossing.static_deflection for crossing in grid.crossings])[:, None]
     return SolvedBatch(

@@ -93,11 +93,72 @@ def test_a_bad_beam_is_one_line_naming_the_entry(tmp_path, capsys, bridge, words
     assert words in refusal(capsys, "run", "--scenario", str(path), process="x_m = 13" in words)
 
 
-def test_a_beam_nothing_holds_up_and_a_step_over_a_bearing_are_refused():
+def test_a_beam_nothing_holds_up_is_refused():
     with pytest.raises(ValueError, match="vertical_stiffness_N_per_m = 0 is out of range"):
         Support(0.0, 0.0)  # a bearing that holds nothing up: every span end is held, rigidly or by a spring
-    with pytest.raises(ValueError, match="the step at entry is over an elastic bearing"):
-        Case(bump=1.0, as_built=BeamAsBuilt((Support(0.0, 2e8), Support(LENGTH, 2e8))))
+
+
+ON_SOFT_BEARINGS = BeamAsBuilt((Support(0.0, 5e7), Support(LENGTH, 5e7)))
+
+
+def test_a_step_over_an_elastic_bearing_loads_the_bridge_as_a_short_ramp_does_in_the_limit():
+    """The tyre damper's impulse c_t·H at the entry acts where the bridge moves. An independent check: the same
+    rise as a ramp of 1 cm (no impulse at all, the damper's force spread over the ramp), finely sampled."""
+    from core.roughness import ProfileTable
+
+    case = Case(alpha=0.1, bump=2.0, modes=8, as_built=ON_SOFT_BEARINGS)  # the paper's vehicle meets it at t = 0
+    step = simulate(case)
+    crossing = step.crossing
+    rise, ramp = crossing.profile.entry_step, 0.01
+    ramped = simulate(case.replace(bump=0.0, measured_profile=ProfileTable((0.0, ramp, 2 * LENGTH), (0.0, rise, rise))),
+                      time_step=ramp / crossing.speed / 8)  # fmt: skip
+    peak = np.max(np.abs(ramped.y_coupled))
+    assert np.max(np.abs(np.interp(ramped.t, step.t, step.y_coupled) - ramped.y_coupled)) < 6e-3 * peak
+    assert step.std_error == pytest.approx(ramped.std_error, rel=3e-3)
+    monolithic = simulate(case, method="monolithic")  # integrates the same jump in the bridge's modal rates
+    assert np.max(np.abs(step.y_coupled - monolithic.y_coupled)) < 3e-5 * peak
+    rigid = simulate(case.replace(as_built=BeamAsBuilt((Support(0.0, 1e13), Support(LENGTH, 1e13)))))
+    assert crossing.bridge.shape(np.array([0.0]))[0, 0] != 0 and rigid.crossing.bridge.shape(np.array([0.0]))[0, 0] \
+        == pytest.approx(0, abs=1e-4)  # fmt: skip
+
+
+def test_without_the_bridge_feeling_the_impulse_a_step_over_a_bearing_would_be_wrong_by_far_more(monkeypatch):
+    from core.crossing import Grid
+
+    case = Case(alpha=0.1, bump=2.0, modes=8, as_built=ON_SOFT_BEARINGS)
+    felt = simulate(case)
+    monkeypatch.setattr(Grid, "_impulse_states", lambda grid, applied=None: None)
+    unfelt = simulate(case)
+    assert np.max(np.abs(unfelt.y_coupled - felt.y_coupled)) > 0.03 * np.max(np.abs(felt.y_coupled))
+
+
+def test_steps_over_bearings_for_a_truck_converge_to_the_monolithic_solve_as_the_step_shrinks():
+    """A wheel meets a step between samples: the sampled loads jump inside an interval, which the bridge's
+    hold spreads over it, an O(Δt) error where the bridge moves at the step (zero over a rigid pin)."""
+    case = Case(alpha=0.1, bump=2.0, exit_step=-0.02, modes=8, as_built=ON_SOFT_BEARINGS, vehicle="two-axle")
+    step = simulate(case).t[1]
+    gaps = []
+    for refine in (1, 8):
+        iterative = simulate(case, tol=1e-9, max_iterations=500, time_step=step / refine)
+        monolithic = simulate(case, method="monolithic", time_step=step / refine)
+        gaps.append(np.max(np.abs(iterative.y_coupled - monolithic.y_coupled)) / np.max(np.abs(monolithic.y_coupled)))
+    assert gaps[0] < 3e-3 and gaps[1] < 3e-4
+
+
+def test_with_lift_off_the_bridge_feels_only_the_impulses_the_tyres_received():
+    """A joint's drop would pull: a tyre that may leave the road receives no impulse there, and neither does the
+    bridge; a rise met on the road is received by both."""
+    drop = Case(alpha=0.1, exit_step=-0.02, modes=8, as_built=ON_SOFT_BEARINGS, vehicle="two-axle")
+    two_way, lift_off = simulate(drop), simulate(drop.replace(contact="lift-off"))
+    assert not np.allclose(two_way.y_coupled, lift_off.y_coupled, rtol=0, atol=1e-6)
+    from core import nonlinear
+    from core.crossing import Grid
+
+    grid = Grid.of([lift_off.crossing])
+    _, _, _, (initial, coupled) = nonlinear.solve(grid, 1e-6, 200)
+    assert not initial.any() and not coupled.any()  # both axles' drops
+    rise = drop.replace(exit_step=0.0, bump=1.0)
+    assert simulate(rise.replace(contact="lift-off")).y_coupled == pytest.approx(simulate(rise).y_coupled, abs=1e-12)
 
 
 def test_a_scenario_of_a_span_on_bearings_runs_and_reports_its_modes(tmp_path):
