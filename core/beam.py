@@ -179,6 +179,22 @@ def damage(start: float, stop: float, stiffness_loss: float) -> Segment:
     return Segment(start, stop, 1.0 - stiffness_loss, 1.0)
 
 
+def layered(segments) -> tuple[Segment, ...]:
+    """``segments`` that may overlap (a damaged zone inside a haunch) as pieces that do not, each with the
+    product of the factors over it: the beam :meth:`BeamAsBuilt.factors` describes, said so that
+    :meth:`BeamAsBuilt.check` accepts it. A scenario file's own segments must not overlap."""
+    segments = tuple(segments)
+    edges = sorted({value for segment in segments for value in (segment.start, segment.stop)})
+    pieces = []
+    for start, stop in zip(edges[:-1], edges[1:]):  # noqa: B905
+        middle = (start + stop) / 2
+        over = [g for g in segments if g.start <= middle <= g.stop]
+        if over:
+            pieces.append(Segment(start, stop, float(np.prod([g.stiffness_factor for g in over])),
+                                  float(np.prod([g.mass_factor for g in over]))))  # fmt: skip
+    return tuple(pieces)
+
+
 def describe(built: BeamAsBuilt) -> str:
     """The beam as built, in words."""
     parts = []

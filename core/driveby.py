@@ -15,11 +15,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .beam import BeamAsBuilt, damage
+from .beam import BeamAsBuilt, damage, layered
 from .validation import check_number
 
 PADDING = 16
 SEARCH = (0.6, 1.25)  # the band searched, as fractions of the bridge's first frequency as designed
+MAX_LOSSES = 200
+LOSSES_PER_TASK = 2  # a task's crossings when the study runs on an executor
+COLUMNS = ("stiffness_loss", "true_hz", "identified_hz", "resolution_hz", "converged")
 
 
 @dataclass(frozen=True)
@@ -62,31 +65,96 @@ def spectrum(result) -> Spectrum:
     return Spectrum(frequencies, amplitudes, float(t[-1] - t[0]))
 
 
-def drive_by(case, losses, at_m: float, length_m: float, coordinate: str | None = None, progress=None):
-    """The drive-by study: for each stiffness loss of a damaged zone ``length_m`` long centred at ``at_m``, the
-    bridge's true first frequency (Hz) and the one read from the vehicle's acceleration ``coordinate`` (default:
-    its first axle's, else its body's), with the resolution 1/T; one crossing each."""
-    from .simulate import simulate
+def search_band(case) -> tuple[float, float]:
+    """The band (Hz) the bridge's first frequency is looked for in: SEARCH of the designed one."""
+    designed = case.omega_1 / (2 * np.pi)
+    return SEARCH[0] * designed, SEARCH[1] * designed
 
+
+@dataclass(frozen=True)
+class DriveByStudy:
+    """The drive-by study's rows (one per stiffness loss done, COLUMNS each), the coordinate read, and how many
+    losses were asked for (fewer rows: cancelled)."""
+
+    rows: tuple
+    coordinate: str
+    total: int
+    at_m: float
+    length_m: float
+
+    @property
+    def complete(self) -> bool:
+        return len(self.rows) == self.total
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def column(self, name: str) -> np.ndarray:
+        return np.array([row[name] for row in self.rows], dtype=float)
+
+
+def check_drive_by(case, losses, at_m: float, length_m: float, coordinate: str | None = None):
+    """The study's losses and the coordinate read, checked (with the damaged case's beam) before anything is
+    solved (raises ValueError naming the entry)."""
     losses = np.atleast_1d(np.asarray(losses, dtype=float))
+    if not 1 <= len(losses) <= MAX_LOSSES:
+        raise ValueError(f"the drive-by study has {len(losses)} stiffness losses; expected 1 to {MAX_LOSSES}")
     check_number("damage length", length_m, 0, case.span, low_open=True)
+    check_number("damage centre", at_m, length_m / 2, case.span - length_m / 2)
     names = case.vehicle_model().coordinates
     if coordinate is None:
         coordinate = "acc_axle_1" if "axle_1" in names else f"acc_{names[0]}"
     if coordinate.removeprefix("acc_") not in names:
         raise ValueError(f"coordinate = {coordinate!r} is not one of {', '.join('acc_' + n for n in names)}")
-    designed = case.omega_1 / (2 * np.pi)
+    for loss in (losses.min(), losses.max()):
+        damaged(case, float(loss), at_m, length_m)
+    return losses, coordinate
+
+
+def damaged(case, loss: float, at_m: float, length_m: float):
+    """``case`` with a zone ``length_m`` long centred at ``at_m`` that has lost ``loss`` of its stiffness, over
+    the beam as built (its bearings and segments kept; the damage multiplies a segment it overlaps)."""
+    built = case.as_built or BeamAsBuilt()
+    zone = damage(at_m - length_m / 2, at_m + length_m / 2, loss)
+    return case.replace(as_built=BeamAsBuilt(built.supports, layered((*built.segments, zone))))
+
+
+def drive_by_rows(case, losses, at_m: float, length_m: float, coordinate: str) -> list[dict]:
+    """One crossing for each of ``losses``: the true first frequency and the one the vehicle reads."""
+    from .simulate import simulate
+
+    low, high = search_band(case)
     rows = []
-    for done, loss in enumerate(losses, start=1):
-        supports = case.as_built.supports if case.as_built is not None else ()
-        built = BeamAsBuilt(supports, (damage(at_m - length_m / 2, at_m + length_m / 2, float(loss)),))
-        damaged = case.replace(as_built=built)
-        result = simulate(damaged)
-        seen = spectrum(result)
-        true = float(result.crossing.bridge.frequencies[0] / (2 * np.pi))
+    for loss in losses:
+        result = simulate(damaged(case, float(loss), at_m, length_m))
+        seen, true = spectrum(result), float(result.crossing.bridge.frequencies[0] / (2 * np.pi))
         rows.append({"stiffness_loss": float(loss), "true_hz": true,
-                     "identified_hz": seen.peak(coordinate, SEARCH[0] * designed, SEARCH[1] * designed),
-                     "resolution_hz": seen.resolution_hz, "converged": result.converged})  # fmt: skip
-        if progress is not None:
-            progress(done, len(losses))
+                     "identified_hz": seen.peak(coordinate, low, high), "resolution_hz": seen.resolution_hz,
+                     "converged": bool(result.converged)})  # fmt: skip
     return rows
+
+
+def drive_by(case, losses, at_m: float, length_m: float, coordinate: str | None = None, progress=None,
+             cancelled=None, executor=None) -> DriveByStudy:  # fmt: skip
+    """The drive-by study: for each stiffness loss of a damaged zone ``length_m`` long centred at ``at_m``, the
+    bridge's true first frequency (Hz) and the one read from the vehicle's acceleration ``coordinate`` (default:
+    its first axle's, else its body's), with the resolution 1/T; one crossing each. ``cancelled`` is checked
+    between tasks (the study then holds the losses done); with ``executor`` (a concurrent.futures Executor) the
+    crossings run there, LOSSES_PER_TASK to a task."""
+    losses, coordinate = check_drive_by(case, losses, at_m, length_m, coordinate)
+    chunks = [losses[i : i + LOSSES_PER_TASK] for i in range(0, len(losses), LOSSES_PER_TASK)]
+    waiting = [executor.submit(drive_by_rows, case, chunk, at_m, length_m, coordinate) for chunk in chunks] \
+        if executor is not None else None  # fmt: skip
+    rows: list[dict] = []
+    try:
+        for index, chunk in enumerate(chunks):
+            if cancelled is not None and cancelled():
+                break
+            rows += waiting[index].result() if waiting is not None else drive_by_rows(case, chunk, at_m, length_m,
+                                                                                      coordinate)  # fmt: skip
+            if progress is not None:
+                progress(len(rows), len(losses))
+    finally:
+        for future in waiting or ():
+            future.cancel()
+    return DriveByStudy(tuple(rows), coordinate, len(losses), float(at_m), float(length_m))

@@ -288,6 +288,27 @@ PROFILE_KEYS = ("x_m", "height_m", "name")
 MAX_PROFILE_POINTS = 200_000
 
 
+def _own_numbers(label: str, vehicle: dict, model: str, vehicle_file, gravity: float) -> dict:
+    """``vehicle`` with the mass, bounce frequency and damping it leaves out taken from the vehicle as it is (a
+    file's or the library's): a vehicle of its own needs none of them. The sprung mass has no model of its own."""
+    own_keys = ("mass_kg", "bounce_frequency_hz", "bounce_damping")
+    missing = [key for key in own_keys if key not in vehicle]
+    if not missing or model == "sdof":
+        return vehicle
+    from .vehicles import VEHICLES, bounce_mode, total_mass
+    from .vehicles import vehicle as library
+
+    if vehicle_file is not None:
+        own = vehicle_file.model(gravity)
+    else:
+        check_choice(f"{label}: vehicle.model", model, tuple(VEHICLES))
+        own = library(model, gravity)
+    mode = bounce_mode(own)
+    values = {"mass_kg": total_mass(own), "bounce_frequency_hz": mode.frequency / (2 * math.pi),
+              "bounce_damping": mode.damping_ratio}  # fmt: skip
+    return {**vehicle, **{key: values[key] for key in missing}}
+
+
 def scenario_from_dict(data, label: str = "scenario") -> Scenario:
     """A :class:`Scenario` from its keys; a missing, unknown or mistyped key is one ValueError naming it.
 
@@ -324,6 +345,7 @@ def scenario_from_dict(data, label: str = "scenario") -> Scenario:
     if "file" in vehicle:
         vehicle_file = spec_from_dict(vehicle["file"], f"{label}: vehicle.file")
     model = _text(label, "vehicle.model", vehicle, "model", "file" if vehicle_file else "sdof")
+    vehicle = _own_numbers(label, vehicle, model, vehicle_file, _number(label, "", data, "gravity_m_per_s2", 9.81))
     damping = _damping(label, bridge)
     return Scenario(
         span_m=_number(label, "bridge.", bridge, "span_m"),

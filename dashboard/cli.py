@@ -915,7 +915,7 @@ def spectra_summary(result) -> dict:
 def _drive_by_study(args, base: Case, values: dict) -> int:
     """The drive-by study: the bridge's first frequency, true and as the passing vehicle reads it, as a damaged
     zone loses stiffness (each other parameter at one value)."""
-    from core.driveby import drive_by
+    from core.driveby import COLUMNS, MAX_LOSSES, drive_by
     from core.sweep import parse_values
 
     missing = [option for option, name in (("--stiffness-loss", "stiffness_loss"), ("--damage-at", "damage_at"),
@@ -927,11 +927,11 @@ def _drive_by_study(args, base: Case, values: dict) -> int:
     if stepped:
         raise ValueError(f"the drive-by study steps the stiffness loss alone; give {stepped[0]} one value")
     losses = parse_values("--stiffness-loss", args.stiffness_loss)
-    if len(losses) > 200:
-        raise ValueError(f"--stiffness-loss gives {len(losses)} values; at most 200 are accepted")
+    if len(losses) > MAX_LOSSES:
+        raise ValueError(f"--stiffness-loss gives {len(losses)} values; at most {MAX_LOSSES} are accepted")
     rows = drive_by(base, losses, args.damage_at, args.damage_length, args.read_from,
-                    progress=_progress_bar(sys.stderr))  # fmt: skip
-    names = ("stiffness_loss", "true_hz", "identified_hz", "resolution_hz", "converged")
+                    progress=_progress_bar(sys.stderr)).rows  # fmt: skip
+    names = COLUMNS
     if args.csv is not None:
         write_atomically(args.csv, lambda stream: stream.write(",".join(names) + "\n" + "".join(
             ",".join(str(row[n]).lower() if n == "converged" else f"{row[n]:.10g}" for n in names) + "\n"

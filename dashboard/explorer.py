@@ -26,7 +26,7 @@ import param
 from panel.io.state import set_curdoc
 
 from core import Case
-from core.beam import BeamAsBuilt, Segment, Support, damage
+from core.beam import BeamAsBuilt, Segment, Support, damage, layered
 from core.parameters import PARAMETERS
 from core.roughness import ROUGHNESS
 from core.traffic import TrafficLayout
@@ -66,8 +66,8 @@ from .inputs import (
 from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache, lane_for
 from .layout import Layout
 from .presets import BRIDGES, CASES, NOTES, STUDIES
-from .schematic import traffic_svg, traffic_table, vehicle_svg, vehicle_table
-from .study import FamilyStudy, MapStudy, PlatoonStudy, RoughnessStudy
+from .schematic import case_beam_svg, traffic_svg, traffic_table, vehicle_svg, vehicle_table
+from .study import DriveByStudy, FamilyStudy, MapStudy, PlatoonStudy, RoughnessStudy
 from .text import HINT_CSS, NOTICE_CSS, escape, notice, shorten
 from .uploads import Uploads
 from .verdict import verdict
@@ -204,6 +204,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._upload.param.watch(self._uploaded, "value")
         self._physical_problem = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
         self._bridge_text = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS])
+        self._beam_drawing = pn.pane.HTML("", sizing_mode="stretch_width", css_classes=["vbi-beam"], visible=False)
         self._refused = ""  # the status, while it names a refused input
         self._case_refusal, self._model_refusal = (
             pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS]) for _ in range(2)
@@ -219,6 +220,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._own_vehicle.on_click(lambda event: self.use_own_vehicle())
         self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         self._roughness_study, self._platoon_study = RoughnessStudy(self), PlatoonStudy(self)
+        self._drive_by_study = DriveByStudy(self)
         self._link_note = self.apply_query(links.query_of(location.search), links.dropped_keys(location.search)) \
             if location is not None else ""  # fmt: skip
         self.status = self._link_note
@@ -257,7 +259,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def _session_destroyed(self, context) -> None:
         """Release what this session holds: nothing waits for it any more."""
         self._solver.closed = self._decks.closed = True
-        for study in (self._family_study, self._map_study, self._roughness_study, self._platoon_study):
+        for study in (self._family_study, self._map_study, self._roughness_study, self._platoon_study,
+                      self._drive_by_study):
             study.cancel()
         release_memory()
 
@@ -326,7 +329,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             segments.append(damage(self.damage_at - half, self.damage_at + half, self.damage_loss))
         if not supports and not segments:
             return None
-        return BeamAsBuilt(supports, tuple(segments))
+        return BeamAsBuilt(supports, layered(segments))  # a damaged zone may lie in a haunch
 
     def _vehicle_fields(self) -> dict:
         """The Case fields of the vehicle picker: a library model, a published set, or the uploaded file."""
@@ -634,6 +637,11 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             specs.append((f"Platoon study: {platoon.count} vehicles at {len(platoon.outcome)} gaps (run in the "
                           "dashboard)", "platoon", platoon.outcome,
                           {"column": column, "label": label, "resonances": marks}))  # fmt: skip
+        drive = self._drive_by_study.outcome
+        if drive is not None and len(drive):
+            specs.append((f"Drive-by study: {len(drive)} stiffness losses of a {drive.length_m:g} m zone at "
+                          f"{drive.at_m:g} m, read from {drive.coordinate} (run in the dashboard)", "driveby", drive,
+                          {}))  # fmt: skip
         study = self._roughness_study.outcome
         if study is not None and len(study) and study.case == self.result.case.replace(seed=study.case.seed):
             specs.append((f"Monte Carlo over {len(study)} roughness realisations", "distribution", study, {}))
@@ -772,6 +780,9 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                   "Hz.</p>")
         if bridge != self._bridge_text.object:
             self._bridge_text.object = bridge
+        beam = case_beam_svg(self.result.case, width=360)  # bearings, haunches and damage, drawn
+        if beam != self._beam_drawing.object:
+            self._beam_drawing.param.update(object=beam, visible=bool(beam))
         vehicle, traffic = self.result.crossing.vehicle, self.result.crossing.traffic
         if traffic is None:
             drawing = vehicle_svg(vehicle)

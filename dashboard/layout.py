@@ -62,6 +62,7 @@ class Layout:
                               "braking": pn.widgets.FloatInput}),
             self._model_refusal,
             self._bridge_text,
+            self._beam_drawing,
             self._own_vehicle,
             pn.pane.Markdown("Your own vehicle (JSON or TOML; `vbi vehicle five-axle --out truck.json` writes one "
                              "to start from):", styles={"font-size": "0.8em"}),
@@ -138,6 +139,7 @@ class Layout:
             ("Interaction map", interaction),
             ("Rough road: realisations", self._roughness_study),
             ("Platoon", self._platoon_study),
+            ("Drive-by", self._drive_by_study),
             dynamic=True,
             sizing_mode="stretch_width",
         )

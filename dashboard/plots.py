@@ -96,10 +96,34 @@ def platoon(table, column: str, label: str, resonances=()):
                                                    framewise=True, xlabel=x_dim.label, ylabel=label))  # fmt: skip
 
 
+def drive_by(study):
+    """The drive-by study: the true first frequency and the one read from the vehicle against the stiffness
+    lost, the reading's resolution 1/T shaded about it."""
+    loss, true, read = (study.column(name) for name in ("stiffness_loss", "true_hz", "identified_hz"))
+    spread = study.column("resolution_hz")
+    x_dim = hv.Dimension("stiffness_loss", label="stiffness lost in the damaged zone")
+    y_dim = hv.Dimension("frequency", label="first frequency (Hz)")
+    layers = [
+        hv.Area((loss, read - spread, read + spread), x_dim, [y_dim, "upper"], label="reading ± 1/T").opts(
+            color=COLORS["coupled"], alpha=0.15, line_alpha=0),
+        hv.Curve((loss, true), x_dim, y_dim, label="true (the bridge's model)").opts(
+            color="black", line_width=3, line_dash="dashed"),
+        hv.Curve((loss, read), x_dim, y_dim, label=f"read from {study.coordinate}").opts(
+            color=COLORS["coupled"], line_width=3, tools=["hover"]),
+        hv.Scatter((loss, read), x_dim, y_dim).opts(size=6, color=COLORS["coupled"]),
+    ]  # fmt: skip
+    return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=380, framewise=True,
+                                                   title="The bridge's first frequency as the passing vehicle reads it",
+                                                   legend_position="top_right", xlabel=x_dim.label,
+                                                   ylabel=y_dim.label))  # fmt: skip
+
+
 def study_element(kind: str, outcome, options: dict):
     """The element of a study for a report: "family", "map", "distribution" or "platoon"."""
     if kind == "platoon":
         return platoon(outcome, options["column"], options["label"], options.get("resonances", ()))
+    if kind == "driveby":
+        return drive_by(outcome)
     if kind == "family":
         return family(outcome, options["x"], options["family_name"], options.get("measure", "std_error"))
     if kind == "map":

@@ -27,7 +27,7 @@ from core.files import write_atomically
 
 from . import live, plots
 from .effects_view import envelope_figures, monte_carlo_table, requested_table, table
-from .schematic import beam_svg, traffic_svg, traffic_table
+from .schematic import case_beam_svg, traffic_svg, traffic_table
 from .summaries import describe_traffic
 from .text import bold_to_html, scaling_words
 from .verdict import verdict
@@ -214,8 +214,7 @@ def render_report(
     point = result.crossing.response_point
     where = f"x = {point:.4g} m" + (" (midspan)" if abs(point - bridge.span / 2) < 1e-9 * bridge.span else "")
     if case.as_built is not None:
-        ends = case.span * np.concatenate([[0.0], np.cumsum(case.spans)])
-        modes_html += "\n<p>The beam as built: its modes above follow from it.</p>\n" + beam_svg(case.as_built, ends)
+        modes_html += "\n<p>The beam as built: its modes above follow from it.</p>\n" + case_beam_svg(case)
     traffic = result.crossing.traffic
     scenario = case.scenario() if traffic is None else case.scenario().with_traffic(traffic)
     scenario = scenario.replace(effects=tuple(history.effect.label for history in result.effects),

@@ -149,3 +149,10 @@ def beam_svg(built, ends, width: int = 640, height: int = 110) -> str:
     parts.append(f'<text x="{width / 2:.0f}" y="{height - 4}" font-size="11" text-anchor="middle">EI along the '
                  f"{length:g} m deck (thicker: stiffer; red: below the reference) and its supports</text></svg>")
     return "".join(parts)
+
+
+def case_beam_svg(case, width: int = 640) -> str:
+    """The beam of ``case`` as built (:func:`beam_svg`), or "" for the uniform beam on rigid pins."""
+    if case.as_built is None:
+        return ""
+    return beam_svg(case.as_built, case.span * np.concatenate([[0.0], np.cumsum(case.spans)]), width=width)

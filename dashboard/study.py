@@ -1,4 +1,5 @@
-"""Parametric studies in the dashboard: a family plot, an interaction map and Monte Carlo realisations.
+"""Parametric studies in the dashboard: a family plot, an interaction map, Monte Carlo realisations, a platoon's
+gaps and the drive-by study.
 
 A study's grid is checked on the event loop without building its cases; the solving goes to the
 server's heavy lane of worker processes (:mod:`dashboard.jobs`), one task at a time, watched by a
@@ -356,3 +357,63 @@ class PlatoonStudy(_Study):
 
     def __panel__(self):
         return pn.Column(self._controls("count", "gaps", "measure"), self.plot, sizing_mode="stretch_width")
+
+
+class DriveByStudy(_Study):
+    """The drive-by study (core.driveby): the bridge's first frequency as the passing vehicle reads it from its
+    own acceleration, against the true one, as a damaged zone loses stiffness, at the case's speed."""
+
+    losses = param.String(default="0:0.6:7", label="Stiffness lost (list or START:STOP:COUNT)")
+    at_m = param.Number(default=None, allow_None=True, label="Zone's centre (m; blank: midspan)")
+    length_m = param.Number(default=None, allow_None=True, label="Zone's length (m; blank: a fifth of the bridge)")
+    read_from = param.String(default="", label="Acceleration read (e.g. acc_axle_1; blank: the first axle's)")
+    run_label = "Run the drive-by study"
+
+    def _values(self):
+        return {"stiffness_loss": parse_values("stiffness_loss", self.losses)}
+
+    def _zone(self, base) -> tuple[float, float]:
+        """The damaged zone: the study's own, else the Model tab's, else a fifth of the bridge at midspan."""
+        explorer = self._explorer
+        length = self.length_m if self.length_m is not None else \
+            (explorer.damage_length if explorer.damage_length else base.span / 5)  # fmt: skip
+        at = self.at_m if self.at_m is not None else (explorer.damage_at if explorer.damage_length else base.span / 2)
+        return float(at), float(length)
+
+    def _size(self, values, base) -> int:
+        from core.driveby import check_drive_by
+
+        losses, _ = check_drive_by(base, values["stiffness_loss"], *self._zone(base), self.read_from or None)
+        return len(losses)
+
+    def _solve(self, values, base, progress, cancelled, engine):
+        from core.driveby import drive_by, search_band
+
+        executor = engine["client"].get_executor(pure=False) if "client" in engine else engine["executor"]
+        self._band = search_band(base)
+        return drive_by(base, values["stiffness_loss"], *self._zone(base), self.read_from or None, progress=progress,
+                        cancelled=cancelled, executor=executor)  # fmt: skip
+
+    @param.depends("outcome")
+    def plot(self):
+        study = self.outcome
+        if study is None or not len(study):
+            return pn.pane.Markdown(
+                "Choose the stiffness losses and the damaged zone and press **Run the drive-by study**: each loss "
+                "is one crossing of the vehicle on screen, at its speed, over the bridge as built with that zone "
+                "damaged. The zone is this tab's, else the Model tab's damaged zone, else a fifth of the bridge at "
+                "midspan.")  # fmt: skip
+        low, high = self._band
+        text = (f"How the frequency is read: the amplitude spectrum of **{study.coordinate}** while the first axle is "
+                "on the bridge (its mean removed, a Hann window, zero-padded 16 times); its largest peak between "
+                f"{low:.3g} and {high:.3g} Hz (0.6–1.25 times the designed first frequency). The window lasts the "
+                f"crossing time T, so the reading is uncertain by about 1/T = {study.rows[0]['resolution_hz']:.3g} Hz "
+                "(the shaded band): a slower crossing resolves more finely. The vehicle's own frequencies must lie "
+                f"outside the band, or they are what is read. Zone: {study.length_m:g} m centred at "
+                f"{study.at_m:g} m.")  # fmt: skip
+        return pn.Column(pn.pane.HoloViews(plots.drive_by(study), sizing_mode="stretch_width"),
+                         pn.pane.Markdown(text, styles={"font-size": "0.85em"}), sizing_mode="stretch_width")
+
+    def __panel__(self):
+        return pn.Column(self._controls("losses", "at_m", "length_m", "read_from"), self.plot,
+                         sizing_mode="stretch_width")

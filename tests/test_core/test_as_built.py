@@ -282,7 +282,7 @@ def test_the_drive_by_study_reads_the_frequency_falling_as_damage_grows(capsys, 
     from dashboard.cli import main
 
     base = Case(vehicle="quarter-car", modes=5, alpha=0.02).with_own_vehicle()  # its body at 2 Hz, its axle at 13
-    rows = drive_by(base, [0.0, 0.3, 0.6], 20.0, 8.0)
+    rows = drive_by(base, [0.0, 0.3, 0.6], 20.0, 8.0).rows
     true = [row["true_hz"] for row in rows]
     read = [row["identified_hz"] for row in rows]
     assert true[0] == pytest.approx(OMEGA / (2 * np.pi), rel=1e-6) and true == sorted(true, reverse=True)

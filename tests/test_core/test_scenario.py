@@ -90,3 +90,21 @@ def test_the_response_point_is_part_of_the_scenario_and_the_command_line(capsys)
     assert out["std_error"] == pytest.approx(simulate(Case(response_point=12.5)).std_error, abs=1e-12)
     assert main(["run", "--response-point", "45"]) == 2
     assert "response_point = 45 is out of range" in capsys.readouterr().err
+
+
+def test_a_vehicle_of_its_own_needs_no_mass_or_bounce_numbers():
+    """A file's or the library's vehicle without mass_kg and bounce_* is the vehicle as it is, not retuned; the
+    sprung mass has no model of its own and still needs them."""
+    data = CASES["file-vehicle"].scenario().to_dict()
+    given = scenario_from_dict(data)
+    for key in ("mass_kg", "bounce_frequency_hz", "bounce_damping"):
+        del data["vehicle"][key]
+    own = scenario_from_dict(data)
+    assert own.vehicle_mass_kg == pytest.approx(given.vehicle_mass_kg, rel=1e-12)
+    assert simulate(own.case()).std_error == pytest.approx(simulate(given.case()).std_error, rel=1e-9)
+    library = {**data, "vehicle": {"model": "two-axle"}}
+    assert scenario_from_dict(library).vehicle_mass_kg == pytest.approx(given.vehicle_mass_kg, rel=1e-12)
+    with pytest.raises(ValueError, match="vehicle.mass_kg is missing"):
+        scenario_from_dict({**data, "vehicle": {"model": "sdof"}})
+    with pytest.raises(ValueError, match="vehicle.model = 'lorry' is not recognised"):
+        scenario_from_dict({**data, "vehicle": {"model": "lorry"}})

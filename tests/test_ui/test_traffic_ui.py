@@ -33,3 +33,19 @@ def test_the_platoon_study_runs_in_the_page(served_app, watched_page):
     expect(page.get_by_text("the distance the traffic travels in one period")).to_be_visible(timeout=90_000)
     assert page.locator("canvas").count() > before  # the study's plot is drawn
     assert page.console_errors == []
+
+
+def test_the_drive_by_study_runs_in_the_page_and_the_beam_is_drawn(served_app, watched_page):
+    """Issue 26 in Chromium: a link with bearings and a damaged zone draws the beam; the Drive-by tab runs."""
+    page = watched_page
+    open_app(page, served_app + "?vehicle_model=quarter-car&alpha=0.02&bearing_stiffness=500&damage_length=4")
+    open_tab(page, "Model")
+    expect(page.locator("svg[aria-label='the beam as built']")).to_contain_text("5e+08 N/m", timeout=60_000)
+    open_tab(page, "Drive-by")
+    run = page.get_by_role("button", name="Run the drive-by study")
+    run.wait_for(timeout=20_000)
+    page.get_by_label("Stiffness lost (list or START:STOP:COUNT)").fill("0,0.5")
+    page.keyboard.press("Enter")
+    run.click()
+    expect(page.get_by_text("How the frequency is read")).to_be_visible(timeout=90_000)
+    assert page.console_errors == []
