@@ -198,7 +198,7 @@ class EffectPlots:
         static = [plot.line("x", name, source=source, color=COLORS["constant"], line_width=2.5, line_dash="dashed")
                   for name in ("static_max", "static_min")]  # fmt: skip
         _legend(plot, [("coupled: largest and smallest over the crossing", coupled[0]),
-                       ("quasi-static (α → 0)", static[0])], stacked=self.large)  # fmt: skip
+                       ("quasi-static (α → 0)", static[0])])  # fmt: skip
         plot.add_layout(self._sections[1])
         plot.add_tools(HoverTool(renderers=[coupled[0]], tooltips=[("x (m)", "@x{0.0}"), ("max", "@coupled_max{0.000}"),
                                                                    ("min", "@coupled_min{0.000}")]))  # fmt: skip

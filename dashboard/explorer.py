@@ -25,8 +25,9 @@ import panel as pn
 import param
 from panel.io.state import set_curdoc
 
-from core import Case
+from core import THRESHOLD, Case
 from core.beam import BeamAsBuilt, Segment, Support, damage, layered
+from core.frames import crossing_frames
 from core.parameters import PARAMETERS
 from core.roughness import ROUGHNESS
 from core.traffic import TrafficLayout
@@ -34,6 +35,7 @@ from core.vehicles import modes as vehicle_modes
 from dashboard.cli import report_command
 
 from . import links, live, tasks
+from .animation import CrossingView
 from .effects_view import KINDS as EFFECT_KINDS
 from .effects_view import EffectPlots, brief, table
 from .inputs import (
@@ -57,10 +59,14 @@ from .inputs import (
     VEHICLE,
     VEHICLE_CHOICES,
     linkable_bridge,
+    linkable_pin,
     linkable_road,
     linkable_spans,
+    linkable_tab,
     linkable_vehicle,
     physical_range,
+    pinned_text,
+    pinned_values,
     span_shares,
 )
 from .jobs import HEAVY, InlinePool, LatestSolve, ResultCache, lane_for
@@ -68,9 +74,10 @@ from .layout import Layout
 from .presets import BRIDGES, CASES, NOTES, STUDIES
 from .schematic import case_beam_svg, traffic_svg, traffic_table, vehicle_svg, vehicle_table
 from .study import DriveByStudy, FamilyStudy, MapStudy, PlatoonStudy, RoughnessStudy
-from .text import HINT_CSS, NOTICE_CSS, escape, notice, shorten
+from .text import HINT_CSS, NOTES_CSS, NOTICE_CSS, VERDICT_LINE_CSS, escape, notice, shorten
 from .uploads import Uploads
-from .verdict import verdict
+from .verdict import verdict, verdict_line
+from .widgets import GAUGE_TOP, ScaleGauge, gauge_options
 
 pn.extension("echarts")  # the σ_ε gauge; Panel serves ECharts from its own files
 __all__ = ["CHOOSE", "PUBLISHED_VEHICLES", "URL_PARAMETERS", "Explorer", "release_memory"]
@@ -145,6 +152,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
     present = param.Boolean(default=False, label="Presentation mode (projector: large type, the key plots on one "
                             "screen)")
+    pinned = param.String(default="", precedence=-1, doc="The pinned case's α, γ, κ, ζ_v, ζ_b and h_s (a link's).")
+    tab = param.String(default="Single case", precedence=-1, doc="The main tab shown (a link's).")
     report_title = param.String(default="VBI Explorer report", label="Report title")
     report_notes = param.String(default="", label="Notes for the report")
 
@@ -169,6 +178,15 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._solver = LatestSolve(self._pool, cache, self.dispatch, self._deliver, self._set_computing)
         self._decks = LatestSolve(self._pool, cache, self.dispatch, self._deliver_deck, lambda busy: None,
                                   task=tasks.deck, lane=lambda result: lane_for(result.case, result.method))
+        self._pins = LatestSolve(self._pool, cache, self.dispatch, self._deliver_pin, lambda busy: None)
+        self._pinned_result = None  # the case pinned beside the live one (A), drawn grey
+        self._pin_button = pn.widgets.Button(label="Pin this case", width=170, css_classes=["vbi-pin"],
+                                             description="Keep this case's curves, grey, as A while you move on")
+        self._pin_button.on_click(lambda event: self.pin())
+        self._unpin_button = pn.widgets.Button(label="Unpin", width=100, disabled=True)
+        self._unpin_button.on_click(lambda event: setattr(self, "pinned", ""))
+        self._compare_button = pn.widgets.Button(label="A | B", width=100, disabled=True, css_classes=["vbi-ab"])
+        self._compare_button.on_click(lambda event: self.show_tab("A | B"))
         self._requested = None  # the key of the newest solve asked for
         self.result_traffic = None  # the TrafficLayout of the result shown (None: its one vehicle)
         self._fallen_back = False
@@ -181,9 +199,11 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._deck_result = None  # the result whose effects self.deck holds
         self._daf_brief = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS])
         self._effects_text = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS, NOTICE_CSS])
-        self._gauge = pn.indicators.Gauge(
-            label="σ_ε", value=0.0, bounds=(0, 20), format="{value} %", colors=[(0.25, "#2ca02c"), (1, "#d62728")],
-            custom_opts={"animation": False}, width=260, height=260, css_classes=["vbi-gauge"],
+        self._gauge = ScaleGauge(
+            label="σ_ε", value=0.0, bounds=(0, GAUGE_TOP), format="{value} %", num_splits=4,
+            colors=[(100 * THRESHOLD / GAUGE_TOP, "#2ca02c"), (1, "#d62728")], width=260, height=260,
+            custom_opts=gauge_options(large=False),
+            css_classes=["vbi-gauge"],
         )  # fmt: skip
         self._max_error = pn.indicators.Number(
             label="max|ε|", value=0.0, format="{value:.1f} %", font_size="28pt", title_size="12pt", width=140
@@ -191,6 +211,11 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._verdict = pn.pane.HTML("", sizing_mode="stretch_width", margin=(0, 10), stylesheets=[NOTICE_CSS],
                                      css_classes=["vbi-verdict"])  # fmt: skip
         self._status = pn.pane.HTML("", visible=False, sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
+        # On a projector the verdict is one line; its reasons, the warnings and any message wait behind a badge
+        # whose notes open over the page (nothing moves when a message comes or goes).
+        self._notes = pn.pane.HTML("", width=250, height=44, stylesheets=[NOTICE_CSS, NOTES_CSS],
+                                   css_classes=["vbi-notes-badge"])  # fmt: skip
+        self._notes_parts = {"verdict": "", "status": "", "count": 0}
         self._busy = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
         self._vehicle_drawing = pn.pane.HTML("", sizing_mode="stretch_width")
         self._vehicle_text = pn.pane.HTML("", sizing_mode="stretch_width")
@@ -225,9 +250,19 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             if location is not None else ""  # fmt: skip
         self.status = self._link_note
         self.plots.large = self.present  # before any figure is built
+        self.crossing_view = CrossingView(large=self.present, cursors=list(self.plots.cursors.values()))
+        self.compare_plots = {"A": live.CasePlots(large=self.present), "B": live.CasePlots(large=self.present)}
+        self._compare_verdicts = {side: pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS] + (
+            [VERDICT_LINE_CSS] if self.present else []), css_classes=[f"vbi-verdict-{side}"]) for side in "AB"}
+        if self.pinned:
+            self._pinned_changed()
         if self.present:
-            self._gauge.param.update(width=240, height=240)
-            self._max_error.title_size = "14pt"
+            self._gauge.param.update(width=240, height=220, custom_opts=gauge_options(large=True))
+            self._verdict.stylesheets = [NOTICE_CSS, VERDICT_LINE_CSS]
+            self._max_error.param.update(title_size="14pt", font_size="22pt", width=240, height=64)
+            self._busy.param.update(width=150, height=44, sizing_mode="fixed")
+            self._notes.width = 200
+            self._pin_button.width, self._compare_button.width = 110, 80
         self._sync_physical()
         self._solve()
         if location is not None:
@@ -258,7 +293,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
     def _session_destroyed(self, context) -> None:
         """Release what this session holds: nothing waits for it any more."""
-        self._solver.closed = self._decks.closed = True
+        self._solver.closed = self._decks.closed = self._pins.closed = True
         for study in (self._family_study, self._map_study, self._roughness_study, self._platoon_study,
                       self._drive_by_study):
             study.cancel()
@@ -486,6 +521,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
             self._applying_preset = True
             try:
                 self.param.update(BRIDGES[self.bridge_preset])
+                if self.case_preset in CASES and any(getattr(self, name) != value for name, value in
+                                                     CASES[self.case_preset].items()):  # fmt: skip
+                    with self._synchronising():
+                        self.case_preset = CHOOSE  # the bridge changed the paper's case: no longer that figure
             finally:
                 self._applying_preset = False
 
@@ -584,6 +623,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
         A physical entry takes from a link only what it takes when typed (PHYSICAL_RANGES)."""
         checks = {"span_lengths": linkable_spans, "bridge_kind": linkable_bridge, "roughness": linkable_road,
+                  "pinned": linkable_pin, "tab": linkable_tab,
                   "vehicle_model": linkable_vehicle,
                   **{name: physical_range(name) for name in PHYSICAL_RANGES}}  # fmt: skip
         values, problems = links.read(self, query, URL_PARAMETERS, checks)
@@ -706,6 +746,69 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._effects_text.object = table(deck, self.effect_x, self.result)
         self._daf_brief.object = brief(deck, self.effect_x)
 
+    # -- the pinned case (A) beside the live one (B) ----------------------------------------
+    def pin(self) -> None:
+        """Keep the case on screen as the grey ghost A; a second pin replaces it."""
+        if self.result is None or self.result.case is None:
+            return
+        self._pinned_result = self.result
+        text = pinned_text(self.result.case)
+        if text == self.pinned:
+            self.dispatch(self._draw_pinned)
+        self.pinned = text
+
+    @param.depends("pinned", watch=True)
+    def _pinned_changed(self):
+        if not hasattr(self, "compare_plots"):  # a link's, applied while the page is being built: done after
+            return
+        if not self.pinned:
+            self._pinned_result = None
+            self.dispatch(self._draw_pinned)
+            return
+        if self._pinned_result is not None and pinned_text(self._pinned_result.case) == self.pinned:
+            self.dispatch(self._draw_pinned)
+            return
+        try:  # a link's pinned case: its six parameters over the rest of the case on screen
+            case = self.case().replace(**pinned_values(self.pinned))
+        except ValueError as error:
+            self.status = f"The pinned case was not drawn: {shorten(error, 160)}."
+            return
+        self._pins.request(case, self.method, self.tol, self.traffic())
+
+    def _deliver_pin(self, key, outcome) -> None:
+        if not outcome.ok or not outcome.payload.converged:
+            self.status = f"The pinned case could not be solved: {outcome.message or outcome.payload.message}."
+            return
+        self._pinned_result = outcome.payload
+        self._draw_pinned()
+
+    def pinned_label(self) -> str:
+        case = self._pinned_result.case
+        damping = "" if self.present else f", ζ_v {case.zeta_v:g}, ζ_b {case.zeta_b:g}"
+        return f"A (grey): α {case.alpha:g}, γ {case.gamma:g}, κ {case.kappa:g}{damping}, h_s {case.bump:g}"
+
+    def _draw_pinned(self):
+        pinned = self._pinned_result
+        self._unpin_button.disabled = self._compare_button.disabled = pinned is None
+        if pinned is None:
+            self.plots.show_pinned(None, "")
+            return
+        self.plots.show_pinned(live.frame(pinned, self.x_axis, self.axle), self.pinned_label())
+        if self.result is None:
+            return
+        for side, result in (("A", pinned), ("B", self.result)):
+            self.compare_plots[side].update(live.frame(result, self.x_axis, self.axle))
+            kind, line = verdict_line(result) if self.present else verdict(result)
+            words = self.pinned_label() if side == "A" else "B: the case on screen"
+            self._compare_verdicts[side].object = notice(f"**{words}**\n\n{line}" if not self.present else
+                                                         f"{side}: {line}", kind)  # fmt: skip
+
+    def show_tab(self, name: str) -> None:
+        """Show the main tab titled ``name``."""
+        tabs = getattr(self, "_tabs", None)
+        if tabs is not None and name in tabs._names:
+            tabs.active = tabs._names.index(name)
+
     def place_section(self, x) -> None:
         """A click on the bridge: the section moves to the nearest 0.1 m on the deck."""
         if x is None or not math.isfinite(x) or self.result is None:
@@ -721,22 +824,24 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         if self.result is None:
             return
         self.plots.update(live.frame(self.result, self.x_axis, self.axle))
+        try:
+            self.crossing_view.update(crossing_frames(self.result), self.result, self.x_axis)
+        except ValueError:  # a result whose samples cannot be replayed (a time step of its own): no animation
+            pass
         self._show_indicators()
+        self._draw_pinned()
         self._family_study.mark(self.result)
+        self._map_study.mark(self.result)
 
     def _show_indicators(self):
-        sigma = 100 * self.result.std_error
-        top = max(20.0, 10 * math.ceil(sigma / 10 * 1.1))  # the threshold stays visible, the value on the scale
-        scale = {"bounds": (0, top), "colors": [(5 / top, "#2ca02c"), (1, "#d62728")]}
-        # The value is checked against the bounds in force: widen them first, narrow them last.
-        if top > self._gauge.bounds[1]:
-            self._gauge.param.update(scale)
-        self._gauge.value = round(sigma, 2)
-        if top < self._gauge.bounds[1]:
-            self._gauge.param.update(scale)
+        self._gauge.show(round(100 * self.result.std_error, 2))  # one fixed scale for every case
         self._max_error.value = round(100 * self.result.max_error, 2)
         kind, text = verdict(self.result)
         html = notice(text, kind)
+        if self.present:  # one line on the projector; the reasons and warnings behind a badge
+            line_kind, line = verdict_line(self.result)
+            html, notes = notice(line, line_kind), html
+            self._show_notes(notes)
         if html != self._verdict.object:
             self._verdict.object = html
         self._show_vehicle()
@@ -757,10 +862,28 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def status_pane(self) -> pn.pane.HTML:
         return self._status
 
+    def _show_notes(self, verdict_html: str | None = None, count: int | None = None) -> None:
+        """The projector's badge: the verdict's reasons and warnings and the status message, opened on click."""
+        parts = self._notes_parts
+        if verdict_html is not None:
+            parts["verdict"] = verdict_html
+            parts["count"] = 1 + len(self.result.warnings) if self.result is not None else 1
+        parts["status"] = notice(self.status, "warning") if self.status else ""
+        count = parts["count"] + bool(self.status)
+        alarm = bool(self.status) or (self.result is not None and (bool(self.result.warnings)
+                                                                   or not self.result.guideline_agrees))
+        html = (f'<details class="vbi-notes"><summary class="vbi-{"warning" if alarm else "info"}">'
+                f'{"⚠ " if alarm else ""}Why? {count} note{"s" * (count != 1)} ▾</summary>'
+                f'<div class="vbi-notes-body">{parts["status"]}{parts["verdict"]}</div></details>')  # fmt: skip
+        if html != self._notes.object:
+            self._notes.object = html
+
     @param.depends("status", watch=True)
     def _show_status(self):
+        if self.present:
+            self._show_notes()
         self._status.param.update(object=notice(self.status, "warning") if self.status else "",
-                                  visible=bool(self.status))  # fmt: skip
+                                  visible=bool(self.status) and not self.present)  # fmt: skip
         # A refused input is named beside the inputs too: under the Case and Model tabs' controls.
         refused = notice(self.status, "danger") if self.status and self.status == self._refused else ""
         for pane in (self._case_refusal, self._model_refusal):

@@ -21,7 +21,8 @@ BEAM = ("bearing_stiffness", "haunch", "damage_at", "damage_length", "damage_los
 HAUNCH_SHARE = 0.15  # a haunch reaches this share of each span on either side of a pier
 # What a shared link carries, in the order it is applied: the model and bridge, then the case.
 URL_PARAMETERS = MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",
-                                                                        "show_effects", "effect_kind", "effect_x")
+                                                                        "show_effects", "effect_kind", "effect_x",
+                                                                        "pinned", "tab")
 BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", "Modes from a file": "file"}
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),
                    "vehicle_mass": (0.5, 5000.0), "vehicle_frequency": (0.05, 50.0), "speed": (0.5, 2000.0),
@@ -80,3 +81,41 @@ def physical_range(name: str):
             raise ValueError(f"outside {low:g}–{high:g}, the entry's own range")
 
     return check
+
+
+def pinned_values(text: str) -> dict[str, float]:
+    """A pinned case as a link carries it: α, γ, κ, ζ_v, ζ_b and h_s, comma-separated ("" for none); each is
+    checked against its range (ValueError naming it)."""
+    from core.parameters import PARAMETERS
+
+    if not text:
+        return {}
+    parts = text.split(",")
+    if len(parts) != len(NONDIMENSIONAL):
+        raise ValueError(f"expected {len(NONDIMENSIONAL)} numbers (α, γ, κ, ζ_v, ζ_b, h_s), got {len(parts)}")
+    values = {}
+    for name, part in zip(NONDIMENSIONAL, parts, strict=True):
+        try:
+            value = float(part)
+        except ValueError:
+            raise ValueError(f"{name} = {shorten(part, 20)} is not a number") from None
+        values[name] = PARAMETERS[name].check(value)
+    return values
+
+
+def pinned_text(case) -> str:
+    """The pinned case's six parameters as a link carries them (:func:`pinned_values` reads it back)."""
+    return ",".join(f"{getattr(case, name):.6g}" for name in NONDIMENSIONAL)
+
+
+def linkable_pin(text: str) -> None:
+    pinned_values(text)
+
+
+TABS = ("Single case", "Design effects", "A | B", "Parametric study", "Interaction map", "Rough road: realisations",
+        "Platoon", "Drive-by")  # the main tabs a link may open ("Design effects" is a tab in presentation mode)
+
+
+def linkable_tab(name: str) -> None:
+    if name not in TABS:
+        raise ValueError("not one of the tabs")

@@ -11,6 +11,8 @@ from .text import HINT_CSS, PRESENT_CSS
 from .theme import Fast
 from .widgets import CaseSlider
 
+STRIP = ("alpha", "gamma", "kappa", "bump")  # the projector's sliders, always on screen
+
 ABOUT = f"""
 A heavy vehicle (the paper's sprung mass on a spring and damper, or a
 truck model chosen under *Vehicle, bridge and road*) crosses a bridge (its first few vibration
@@ -98,20 +100,29 @@ class Layout:
                    for name in ("deflection", "error", "loads")}  # fmt: skip
         vehicle = pn.Card(self._vehicle_drawing, self._vehicle_text, title="The vehicle", collapsed=self.present,
                           sizing_mode="stretch_width")  # fmt: skip
-        if self.present:  # for a projector at 1280×720: the gauge, the verdict and the two key plots on one screen
+        crossing = pn.pane.Bokeh(self.crossing_view.layout, sizing_mode="stretch_width")
+        pins = pn.Row(self._pin_button, self._unpin_button, self._compare_button)
+        if self.present:  # a projector at 1280×720: everything key on one screen, in boxes of fixed size
+            strip = pn.Row(*(CaseSlider(self, name, self.drags_live, self._refuse_input, large=True, compact=True)
+                             for name in STRIP), height=62, sizing_mode="stretch_width", css_classes=["vbi-strip"])
+            self._pin_button.label = "Pin A"
+            verdict = pn.Row(self._verdict, self._busy, self._pin_button, self._compare_button, self._notes,
+                             height=44, sizing_mode="stretch_width")  # fmt: skip
+            plots = pn.Row(figures["deflection"], figures["error"], height=250, sizing_mode="stretch_width")
             return pn.Column(
-                self._status, self._busy,
-                pn.Row(self._gauge, pn.Column(self._max_error, self._verdict, sizing_mode="stretch_width"),
+                strip,
+                pn.Row(pn.Column(self._gauge, self._max_error, width=250, height=294),
+                       pn.Column(verdict, plots, height=294, sizing_mode="stretch_width"), sizing_mode="stretch_width"),
+                pn.Row(figures["loads"], pn.Column(crossing, width=560, height=226), height=226,
                        sizing_mode="stretch_width"),
-                pn.Row(figures["deflection"], figures["error"], sizing_mode="stretch_width"),
-                figures["loads"], vehicle, sizing_mode="stretch_width",
+                vehicle, sizing_mode="stretch_width",
             )  # fmt: skip
         indicators = pn.Row(self._gauge, pn.Column(pn.Spacer(height=40), self._max_error, self._daf_brief, width=230),
                             self._verdict, sizing_mode="stretch_width")  # fmt: skip
         return pn.Column(
             pn.Card(pn.pane.Markdown(ABOUT, sizing_mode="stretch_width"), title="What am I looking at?",
                     collapsed=False, sizing_mode="stretch_width"),
-            self._status, self._busy, indicators, figures["deflection"],
+            self._status, self._busy, indicators, pins, figures["deflection"], crossing,
             pn.Row(figures["error"], figures["loads"], sizing_mode="stretch_width"),
             vehicle, self._effects_card(), sizing_mode="stretch_width",
         )  # fmt: skip
@@ -131,10 +142,26 @@ class Layout:
         return pn.Card(controls, shown, title="Design effects: moment, shear, reactions, acceleration and DAFs",
                        collapsed=False, sizing_mode="stretch_width", css_classes=["vbi-effects-card"])  # fmt: skip
 
+    def _compare_view(self):
+        """A | B: the pinned case and the one on screen side by side, each with its verdict."""
+        sides = []
+        for side in "AB":
+            plots = self.compare_plots[side]
+            sides.append(pn.Column(self._compare_verdicts[side],
+                                   pn.pane.Bokeh(plots.figure("deflection"), sizing_mode="stretch_width"),
+                                   pn.pane.Bokeh(plots.figure("error"), sizing_mode="stretch_width"),
+                                   sizing_mode="stretch_width"))  # fmt: skip
+        hint = pn.pane.HTML('<p class="vbi-hint">Pin a case on the single-case tab, move the sliders, and come back: '
+                            "A is the pinned case, B the one on screen.</p>", stylesheets=[HINT_CSS])
+        return pn.Column(pn.Row(*sides, sizing_mode="stretch_width"), hint, sizing_mode="stretch_width")
+
     def _main(self):
         family, interaction = self._studies()
-        return pn.Tabs(
+        effects = [("Design effects", self._effects_card())] if self.present else []  # a second screen
+        self._tabs = pn.Tabs(
             ("Single case", self._outputs()),
+            *effects,
+            ("A | B", self._compare_view()),
             ("Parametric study", family),
             ("Interaction map", interaction),
             ("Rough road: realisations", self._roughness_study),
@@ -143,6 +170,11 @@ class Layout:
             dynamic=True,
             sizing_mode="stretch_width",
         )
+        names = self._tabs._names
+        if self.tab in names:  # a link or a reload opens the tab it was on
+            self._tabs.active = names.index(self.tab)
+        self._tabs.param.watch(lambda event: setattr(self, "tab", names[event.new]), "active")
+        return self._tabs
 
     def template(self) -> pn.template.FastListTemplate:
         """The whole page. System fonts only: the page makes no request off the machine."""
@@ -155,6 +187,8 @@ class Layout:
             design=Fast,
             accent="#1f4e79",
             sidebar_width=440 if self.present else 380,
+            collapsed_sidebar=self.present,  # the projector's strip holds α, γ, κ and h_s; the rest folds away
+            theme_toggle=False,  # the plots and notices are drawn for a light page
             main_layout=None,
             # Panel sets every session's busy spinner on each callback of any session (one list per
             # process), so each update would cost more the more students are connected. The page says

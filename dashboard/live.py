@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from bokeh.core.properties import value
-from bokeh.models import BoxAnnotation, ColumnDataSource, DataRange1d, HoverTool, Legend, LegendItem, Span
+from bokeh.models import BoxAnnotation, ColumnDataSource, DataRange1d, HoverTool, Label, Legend, LegendItem, Span
 from bokeh.palettes import Category10
 from bokeh.plotting import figure
 
@@ -22,12 +22,14 @@ COLORS = {"constant": "#555555", "initial": "#1f5fbf", "coupled": "#c8102e", "re
 X_AXES = {"time": ("t", "time t (s)"), "position": ("x_over_l", "position of the leading wheel x/L")}
 CONSTANT_LABEL, INITIAL_LABEL = "constant moving force", "initial wheel loads (uncoupled)"
 SAME_LABEL = "constant force = initial loads (smooth road)"
-SAME_LABEL_SHORT = "constant force = initial loads"
+SAME_LABEL_SHORT = "constant force = rigid road"
+SHORT_LABELS = ("constant force", "rigid road", "coupled")  # the projector's legend, on one line
 # Type sizes (px): the normal page, and presentation mode for a projector.
 FONTS = {False: {"title": "14px", "axis": "14px", "ticks": "12px", "legend": "13px"},
          True: {"title": "20px", "axis": "20px", "ticks": "18px", "legend": "18px"}}
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 AXLE_COLORS = list(Category10[10])
+GHOST = "#9a9a9a"  # the pinned case, beneath the live curves
 
 
 def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
@@ -90,18 +92,24 @@ def wheel_owners(result) -> list[tuple[int, int]]:
             for axle in range(1, vehicle.wheels + 1)]  # fmt: skip
 
 
-def _figure(title: str, y_label: str, height: int, **options):
-    plot = figure(title=title, height=height, sizing_mode="stretch_width", tools=TOOLS, toolbar_location="above",
-                  x_range=DataRange1d(range_padding=0.02), y_axis_label=y_label, **options)  # fmt: skip
+def _figure(title: str, y_label: str, height: int, large: bool = False, **options):
+    """A time plot; on a projector its toolbar sits at the side, shown on hover, so the height is the plot's."""
+    plot = figure(title=title, height=height, sizing_mode="stretch_width", tools=TOOLS,
+                  toolbar_location="right" if large else "above", x_range=DataRange1d(range_padding=0.02),
+                  y_axis_label=y_label, **options)  # fmt: skip
     plot.toolbar.logo = None
+    plot.toolbar.autohide = large
+    if large:  # the mouse wheel scrolls the page (zooming is a tool to pick); few ticks, each legible
+        plot.toolbar.active_scroll = None
+        plot.yaxis.ticker.desired_num_ticks = 4
+        plot.xaxis.ticker.desired_num_ticks = 5
     return plot
 
 
-def _legend(plot, items: list[tuple[str, object]], stacked: bool = False) -> Legend:
-    """A legend below the plot, where it covers no curve; ``stacked`` for large type in a narrow plot."""
+def _legend(plot, items: list[tuple[str, object]]) -> Legend:
+    """A legend below the plot, on one line, where it covers no curve."""
     legend = Legend(items=[LegendItem(label=label, renderers=[renderer]) for label, renderer in items],
-                    orientation="vertical" if stacked else "horizontal", location="center",
-                    click_policy="hide")  # fmt: skip
+                    orientation="horizontal", location="center", click_policy="hide")  # fmt: skip
     plot.add_layout(legend, "below")
     return legend
 
@@ -124,19 +132,55 @@ class CasePlots:
             "axles": ColumnDataSource({"xs": [], "initial": [], "coupled": [], "color": [], "axle": []}),
             "flights": ColumnDataSource({"left": [], "right": [], "top": []}),
             "convergence": ColumnDataSource({"iteration": [], "residual": []}),
+            **{f"pinned_{name}": ColumnDataSource({"x": [], "y": []}) for name in ("deflection", "error", "loads")},
         }
+        self._pinned_labels: dict = {}
+        self._pinned_label = ("", False)  # the last pinned case's label and whether it is shown
         self._built: dict = {}
         self._data = None
+        # The crossing's animation (dashboard.animation) moves these across the time plots, in the browser.
+        self.cursors = {name: Span(location=None, dimension="height", line_color="#222222", line_width=2,
+                                   line_dash="dashed", level="overlay")
+                        for name in ("deflection", "error", "loads")}  # fmt: skip
 
     def figure(self, name: str):
         """The figure ``name`` (one of NAMES), built on first use."""
         if name not in self._built:
             self._built[name] = plot = getattr(self, f"_{name}")()
             plot.css_classes = [f"vbi-{name}"]  # for tests and screenshots to find it
+            if name in self.cursors:
+                plot.add_layout(self.cursors[name])
+                self._add_ghost(name, plot)
             _style(plot, FONTS[self.large])
             if self._data is not None:
                 self._label(name, self._data)
         return self._built[name]
+
+    def _add_ghost(self, name: str, plot) -> None:
+        """The pinned case's curve, grey beneath the live ones, with its parameters written over the plot."""
+        ghost = plot.line("x", "y", source=self.sources[f"pinned_{name}"], color=GHOST, line_width=5, alpha=0.75,
+                          level="underlay")  # fmt: skip
+        ghost.tags = ["vbi-pinned"]
+        text, shown = self._pinned_label
+        label = Label(x=6, y=6, x_units="screen", y_units="screen", text=text, text_color="#555555",
+                      text_font_size=FONTS[self.large]["legend"], background_fill_color="white",
+                      background_fill_alpha=0.8, visible=shown)  # fmt: skip
+        plot.add_layout(label)
+        self._pinned_labels[name] = label
+
+    def show_pinned(self, data: dict | None, label: str) -> None:
+        """Draw the pinned case (a :func:`frame`) grey behind the live curves, or none (``data`` None)."""
+        columns = {"deflection": "y_coupled", "error": "error_percent", "loads": "load_coupled"}
+        self._pinned_label = (label, data is not None)
+        for name, column in columns.items():
+            source = self.sources[f"pinned_{name}"]
+            if data is None:
+                if len(source.data["x"]):
+                    source.data = {"x": [], "y": []}
+            else:
+                source.data = {"x": data[X_AXES[data["x_axis"]][0]], "y": data[column]}
+            if name in self._pinned_labels:
+                self._pinned_labels[name].update(text=label, visible=data is not None)
 
     deflection = property(lambda self: self.figure("deflection"))
     error = property(lambda self: self.figure("error"))
@@ -150,14 +194,15 @@ class CasePlots:
     def _deflection(self):
         source = self.sources["deflection"]
         plot = _figure("Midspan deflection", "y / y_st (down)" if self.large else "deflection y / y_st (downward)",
-                       330,
+                       250 if self.large else 330, self.large,
                        y_range=DataRange1d(flipped=True, range_padding=0.05))  # fmt: skip
         initial = plot.line("x", "y_initial", source=source, color=COLORS["initial"], line_width=3)
-        constant = plot.line("x", "y_constant_force", source=source, color=COLORS["constant"], line_width=2.5,
-                             line_dash="dashed")  # fmt: skip  (drawn over the initial loads, which it may equal)
+        # Long dashes, thick: read as dashed from the back row, drawn over the initial loads, which it may equal.
+        constant = plot.line("x", "y_constant_force", source=source, color=COLORS["constant"],
+                             line_width=4 if self.large else 2.5, line_dash=[14, 8] if self.large else "dashed")
         coupled = plot.line("x", "y_coupled", source=source, color=COLORS["coupled"], line_width=3)
-        self._deflection_legend = _legend(plot, [(CONSTANT_LABEL, constant), (INITIAL_LABEL, initial),
-                                                 ("coupled vehicle", coupled)], stacked=self.large)  # fmt: skip
+        labels = SHORT_LABELS if self.large else (CONSTANT_LABEL, INITIAL_LABEL, "coupled vehicle")
+        self._deflection_legend = _legend(plot, list(zip(labels, (constant, initial, coupled), strict=True)))
         plot.add_tools(HoverTool(renderers=[coupled], tooltips=[("x", "@x{0.000}"), ("coupled", "@y_coupled{0.000}"),
                                                                 ("uncoupled", "@y_initial{0.000}")]))  # fmt: skip
         return plot
@@ -166,8 +211,8 @@ class CasePlots:
         source = self.sources["error"]
         title = "Interaction error ε(t)" if self.large else \
             "Error of ignoring interaction ε(t) = (y − y_in) / y_st"  # fmt: skip
-        plot = _figure(title, "ε (% of y_st)" if self.large else "error ε (% of y_st)", 330 if self.large else 260,
-                       y_range=DataRange1d(range_padding=0.1))  # fmt: skip
+        plot = _figure(title, "ε (% of y_st)" if self.large else "error ε (% of y_st)", 250 if self.large else 260,
+                       self.large, y_range=DataRange1d(range_padding=0.1))  # fmt: skip
         limit = 100 * THRESHOLD
         plot.add_layout(BoxAnnotation(bottom=-limit, top=limit, fill_color=COLORS["band"], fill_alpha=0.2,
                                       line_color=COLORS["band"], line_width=2, line_dash="dashed"))  # fmt: skip
@@ -177,7 +222,8 @@ class CasePlots:
 
     def _loads(self):
         source = self.sources["loads"]
-        plot = _figure("Wheel load", "wheel load P / static load", 260, y_range=DataRange1d(range_padding=0.1))
+        plot = _figure("Wheel load", "P / P_static" if self.large else "wheel load P / static load",
+                       224 if self.large else 260, self.large, y_range=DataRange1d(range_padding=0.1))  # fmt: skip
         plot.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
         flights = plot.quad(left="left", right="right", bottom=0, top="top", source=self.sources["flights"],
                             fill_color="#ff7f0e", fill_alpha=0.18, line_alpha=0)  # fmt: skip
@@ -194,7 +240,7 @@ class CasePlots:
 
     def _convergence(self):
         source = self.sources["convergence"]
-        plot = _figure("Convergence of the iteration", "change between iterations (relative)", 220,
+        plot = _figure("Convergence of the iteration", "change between iterations (relative)", 220, self.large,
                        y_axis_type="log")  # fmt: skip
         plot.xaxis.axis_label = "iteration"
         plot.line("iteration", "residual", source=source, color=COLORS["residual"], line_width=2.5)
@@ -238,7 +284,8 @@ class CasePlots:
         if name == "deflection":  # when the two curves coincide the legend says so, and both stay visible
             same = np.allclose(data["y_constant_force"], data["y_initial"], rtol=0, atol=1e-9)
             items = self._deflection_legend.items
-            labels = (SAME_LABEL_SHORT if self.large else SAME_LABEL, "") if same else (CONSTANT_LABEL, INITIAL_LABEL)
+            labels = (SAME_LABEL_SHORT if self.large else SAME_LABEL, "") if same else \
+                (SHORT_LABELS[:2] if self.large else (CONSTANT_LABEL, INITIAL_LABEL))  # fmt: skip
             for item, label in zip(items[:2], labels, strict=True):
                 if getattr(item.label, "value", item.label) != label:
                     item.label = value(label)  # a plain string would be read as a column's name
@@ -267,7 +314,15 @@ def _style(plot, sizes: dict) -> None:
 
 
 def figures_for(result) -> dict:
-    """The four figures filled with ``result``, for a report (the loads of every axle)."""
+    """The four figures filled with ``result``, for a report (the loads of every axle), and the crossing
+    animated (dashboard.animation), its cursor on the three time plots."""
+    from core.frames import crossing_frames
+
+    from .animation import CrossingView
+
     plots = CasePlots()
     plots.update(frame(result, "time", axle=0))
-    return plots.figures
+    figures = plots.figures
+    view = CrossingView(cursors=list(plots.cursors.values()))
+    view.update(crossing_frames(result), result)
+    return {**figures, "crossing": view.layout}

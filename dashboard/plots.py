@@ -19,6 +19,18 @@ PARAMETER_LABELS = {name: f"{PARAMETERS[name].label} {PARAMETERS[name].symbol}" 
 MEASURES = {"std_error": "spread of the error σ_ε (%)", "max_error": "largest error max|ε| (%)"}
 
 
+PROJECTOR_FONTS = {"title": 20, "labels": 20, "ticks": 18, "legend": 18}
+
+
+def for_the_page(element, large: bool = False):
+    """A study's plot as the page shows it: the legend outside, the mouse wheel left to scroll the page (zoom is
+    a tool to pick), and on a projector 18 px ticks and larger labels."""
+    options = {"legend_position": "right", "active_tools": ["pan"]}
+    if large:
+        options["fontsize"] = PROJECTOR_FONTS
+    return element.opts(hv.opts.Overlay(**options))
+
+
 def family(table, x: str, family_name: str, measure: str = "std_error", family_label: str | None = None):
     """σ_ε (or max|ε|) in percent against ``x``, one curve per value of ``family_name``, with the 5 % line."""
     label = MEASURES[measure]
@@ -52,8 +64,9 @@ def interaction_map(data: dict):
     x_dim = hv.Dimension(data["x_name"], label=PARAMETER_LABELS[data["x_name"]])
     y_dim = hv.Dimension(data["y_name"], label=PARAMETER_LABELS[data["y_name"]])
     sigma = hv.QuadMesh((data["x"], data["y"], 100 * data["std_error"]), [x_dim, y_dim], "σ_ε (%)").opts(
-        cmap="viridis", colorbar=True, tools=["hover", "tap"], clabel="σ_ε (%)"
-    )
+        cmap="viridis", colorbar=True, tools=["hover", "tap"], clabel="σ_ε (%)", nonselection_alpha=1.0,
+        selection_alpha=1.0, selection_line_color=None,
+    )  # a click loads a case; it must not fade the map
     layers = [sigma]
     if len(data["x"]) > 1 and len(data["y"]) > 1:
         grid = hv.Image((data["x"], data["y"], 100 * data["std_error"]), [x_dim, y_dim])
@@ -62,9 +75,20 @@ def interaction_map(data: dict):
         guide = hv.Image((data["x"], data["y"], data["guideline_negligible"].astype(float)), [x_dim, y_dim])
         layers.append(hv.operation.contours(guide, levels=[0.5], filled=False).opts(
             color="#ff7f0e", line_width=3, line_dash="dashed"))  # fmt: skip
-    title = ("spread of the error σ_ε (%); white: the 5 % threshold; orange dashed: where the paper's guideline "
-             "changes its verdict")  # fmt: skip
+    title = "σ_ε (%) over the plane; white: 5 %; orange dashed: the guideline"
     return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=420, title=title, framewise=True))
+
+
+MAP_KEY = ("The colour is σ_ε, the spread of the error of ignoring interaction, in percent. The white line is "
+           "the 5 % threshold; the orange dashed line is where the paper's guideline changes its verdict. The "
+           "ringed point is the case on screen; click a cell to load that case.")  # fmt: skip
+
+
+def map_marker(x_name: str, y_name: str, point):
+    """The case on screen on the interaction map (empty when there is none)."""
+    dims = [hv.Dimension(x_name, label=PARAMETER_LABELS[x_name]), hv.Dimension(y_name, label=PARAMETER_LABELS[y_name])]
+    return hv.Points([point] if point else [], kdims=dims, label="the case on screen").opts(
+        size=18, color="white", marker="circle", fill_color="black", line_width=3)
 
 
 def distribution(study) -> hv.Overlay:

@@ -266,6 +266,10 @@ def render_report(
 <p>Drawn downward, as in the paper: under constant moving forces, under the initial wheel loads (the vehicle
 on a rigid road) and with the coupled vehicle.</p>
 {divs["deflection"]}
+<h2>The crossing</h2>
+<p>Press ▶ Play, or drag the slider: the vehicle moves on the deflected deck (exaggerated), its wheel loads
+drawn as arrows, and a dashed cursor marks the same instant on the time plots.</p>
+{divs["crossing"]}
 <h2>Error of ignoring interaction</h2>
 {divs["error"]}
 <h2>Wheel load</h2>

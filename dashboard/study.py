@@ -190,7 +190,8 @@ class FamilyStudy(_Study):
         tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
         x, measure = self.x, self.measure
         here = hv.DynamicMap(lambda data: plots.marker(x, measure, data), streams=[self._marked])
-        return pn.pane.HoloViews(element * here, sizing_mode="stretch_width")
+        return pn.pane.HoloViews(plots.for_the_page(element * here, self._explorer.present),
+                                 sizing_mode="stretch_width")  # fmt: skip
 
     def load(self, x: float | None, y: float | None) -> None:
         """Load the case nearest to a clicked point (x, y in the plot's units) into the main view."""
@@ -216,6 +217,19 @@ class MapStudy(_Study):
     y = param.Selector(default="gamma", objects=CHOICES, label="Vertical axis")
     y_values = param.String(default="0.25:2.0:36", label="Its values")
 
+    def __init__(self, explorer, **params):
+        super().__init__(explorer, **params)
+        self._marked = hv.streams.Pipe(data=None)  # the case on screen, ringed on the map
+
+    def mark(self, result) -> None:
+        """Ring ``result``'s case on the map, at its values of the two axes."""
+        data = self.outcome
+        if data is None or result.case is None:
+            return
+        point = (float(getattr(result.case, data["x_name"])), float(getattr(result.case, data["y_name"])))
+        if point != self._marked.data:
+            self._marked.send(point)
+
     def _values(self):
         if self.x == self.y:
             raise ValueError("the two axes must be different parameters")
@@ -230,10 +244,17 @@ class MapStudy(_Study):
     def plot(self):
         if self.outcome is None:
             return pn.pane.Markdown("Choose two parameters and press **Run**. The others are the main view's.")
-        element = plots.interaction_map(self.outcome)
+        data = self.outcome
+        element = plots.interaction_map(data)
         tap = hv.streams.Tap(source=element)
         tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
-        return pn.pane.HoloViews(element, sizing_mode="stretch_width")
+        if self._explorer.result is not None:
+            self.mark(self._explorer.result)
+        here = hv.DynamicMap(lambda data, names=(data["x_name"], data["y_name"]): plots.map_marker(*names, data),
+                             streams=[self._marked])  # fmt: skip
+        return pn.Column(pn.pane.HoloViews(plots.for_the_page(element * here, self._explorer.present),
+                                           sizing_mode="stretch_width"),
+                         pn.pane.Markdown(plots.MAP_KEY, styles={"font-size": "0.9em"}), sizing_mode="stretch_width")
 
     def load(self, x: float | None, y: float | None) -> None:
         """Load the grid point nearest to a click into the main view."""

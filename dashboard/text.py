@@ -58,8 +58,25 @@ NOTICE_CSS = """
 .vbi-info { background: #e8f0fb; border-color: #1f4e79; color: #10283f; }
 """
 
+NOTES_CSS = """
+.vbi-notes summary { cursor: pointer; list-style: none; border: 2px solid; border-radius: 6px; padding: 0.25em 0.7em;
+                     font-weight: 600; white-space: nowrap; }
+.vbi-notes summary::-webkit-details-marker { display: none; }
+.vbi-notes .vbi-info { background: #e8f0fb; border-color: #1f4e79; color: #10283f; }
+.vbi-notes .vbi-warning { background: #fff4d6; border-color: #a86b00; color: #4a3000; }
+.vbi-notes-body { position: fixed; top: 120px; right: 24px; width: min(720px, 90vw); max-height: 70vh;
+                  overflow: auto; z-index: 1000; background: white; box-shadow: 0 6px 24px rgba(0, 0, 0, 0.35);
+                  border-radius: 6px; }
+"""
+
 HINT_CSS = """
 .vbi-hint { font-size: var(--vbi-hint-size, 12px); color: #333; line-height: 1.3; }
+"""
+
+# The projector's verdict: one line, whatever it says (the reasons are behind the notes badge).
+VERDICT_LINE_CSS = """
+.vbi-notice { white-space: nowrap; overflow: hidden; text-overflow: ellipsis; font-size: 19px; padding: 0.2em 0.8em; }
+.vbi-notice p { margin: 0.15em 0; }
 """
 
 # Presentation mode, for the page's head: custom properties inherit into every widget's shadow root
@@ -69,6 +86,7 @@ PRESENT_CSS = """
 :root, body { --bokeh-font-size: 18px !important; --type-ramp-base-font-size: 18px !important;
               --type-ramp-minus-1-font-size: 16 !important; --vbi-hint-size: 18px; --vbi-notice-size: 20px; }
 body { font-size: 18px; }
+#main { padding-top: 4px !important; }
 """
 
 

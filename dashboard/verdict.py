@@ -24,3 +24,15 @@ def verdict(result) -> tuple[str, str]:
         lines.append("The guideline was not stated for this case: " + "; ".join(guide.caveats) + ".")
     lines += [f"⚠ {text}" for text in result.warnings]
     return kind, "\n\n".join(lines)
+
+
+def verdict_line(result) -> tuple[str, str]:
+    """(alert type, one line): the verdict for a projector, its reasons and warnings left to :func:`verdict`."""
+    sigma, limit = 100 * result.std_error, 100 * THRESHOLD
+    matters = result.interaction_important
+    kind = "danger" if matters else "success"
+    if not result.guideline_agrees:
+        kind = "warning"
+    words = "Interaction matters here" if matters else "Interaction can be ignored"
+    sign = ">" if matters else "<"
+    return kind, f"**{words}**: σ_ε = {sigma:.2f} % {sign} {limit:g} %"

@@ -13,6 +13,8 @@ from core.parameters import GUIDELINE_BOUNDARIES, PARAMETERS, decimals
 from .text import HINT_CSS
 
 MARK_COLOR = "#b35900"  # dark orange: visible on a projector, unlike a pale yellow
+COMPACT_LABELS = {"alpha": "speed", "gamma": "frequency ratio", "kappa": "mass ratio", "bump": "step at entry",
+                  "zeta_v": "vehicle damping", "zeta_b": "bridge damping"}  # the projector strip's short words
 
 
 class PromptSlider(pn.widgets.FloatSlider):
@@ -47,14 +49,14 @@ class CaseSlider(pn.viewable.Viewer):
     """
 
     def __init__(self, owner: param.Parameterized, name: str, live: Callable[[], bool],
-                 refuse: Callable[[str], None], large: bool = False):  # fmt: skip
+                 refuse: Callable[[str], None], large: bool = False, compact: bool = False):  # fmt: skip
         super().__init__()
         self._owner, self._name, self._live, self._refuse = owner, name, live, refuse
         meta = PARAMETERS[name]
         self._low, self._high, step = meta.slider
         self._digits = decimals(step)
         value = getattr(owner, name)
-        label = owner.param[name].label
+        label = f"{meta.symbol}: {COMPACT_LABELS.get(name, '')}" if compact else owner.param[name].label
         self._slider = PromptSlider(label=label, start=self._low, end=self._high, step=step, value=value,
                                     show_value=False,
                                     tooltips=False, sizing_mode="stretch_width", stylesheets=boundary_css(name),
@@ -64,11 +66,11 @@ class CaseSlider(pn.viewable.Viewer):
         hint = f"{meta.plain}; paper studied {meta.studied[0]:g}–{meta.studied[1]:g}"
         if name in GUIDELINE_BOUNDARIES:
             hint += f"; the orange mark is the guideline's {meta.symbol} = {GUIDELINE_BOUNDARIES[name]:g}"
-        self._layout = pn.Column(
-            pn.Row(self._slider, self._entry, sizing_mode="stretch_width"),
-            pn.pane.HTML(f'<span class="vbi-hint">{hint}</span>', margin=(0, 10, 6, 10), stylesheets=[HINT_CSS]),
-            sizing_mode="stretch_width",
-        )
+        parts = [pn.Row(self._slider, self._entry, sizing_mode="stretch_width")]
+        if not compact:  # the projector's strip has no room for the words
+            parts.append(pn.pane.HTML(f'<span class="vbi-hint">{hint}</span>', margin=(0, 10, 6, 10),
+                                      stylesheets=[HINT_CSS]))  # fmt: skip
+        self._layout = pn.Column(*parts, sizing_mode="stretch_width", css_classes=["vbi-compact"] * compact)
         self._updating = False
         self._slider.param.watch(self._dragged, "value")
         self._slider.param.watch(self._released, "value_throttled")
@@ -112,3 +114,27 @@ class CaseSlider(pn.viewable.Viewer):
 
     def __panel__(self):
         return self._layout
+
+
+GAUGE_TOP = 20.0  # % σ_ε: one scale for every case, so that needles can be compared from case to case
+
+
+class ScaleGauge(pn.indicators.Gauge):
+    """A Gauge on a fixed scale whose value may pass its top: the needle stops there (ECharts clamps it) while
+    the number says the value, marked as off the scale."""
+
+    @param.depends("bounds", watch=True)
+    def _update_value_bounds(self):
+        self.param.value.bounds = None
+
+    def show(self, value: float) -> None:
+        """Show ``value``; beyond the top the needle rests there and the number carries the overflow mark ▶."""
+        over = value > self.bounds[1]
+        self.param.update(value=value, format="{value} % ▶" if over else "{value} %")
+
+
+def gauge_options(large: bool) -> dict:
+    """The gauge's ECharts options: its tick labels, value and label placed apart, sized for the page."""
+    return {"animation": False, "axisLabel": {"fontSize": 18 if large else 14, "distance": 18},
+            "detail": {"fontSize": 26 if large else 22, "offsetCenter": [0, "78%"]},
+            "title": {"fontSize": 20 if large else 16, "offsetCenter": [0, "30%"]}}  # fmt: skip

@@ -53,7 +53,12 @@ def test_a_case_preset_applies(app):
     assert (app.alpha, app.zeta_v, app.bump) == (0.2, 0.2, 10.0)
     expected = simulate(Case(**CASES["Fig. 11: α = 0.20, step h_s = 10"]))
     assert app.result.std_error == pytest.approx(expected.std_error, rel=1e-12)
-    assert app.gauge.bounds[1] > 100 * expected.std_error  # the dial widens for large errors
+    # One scale for every case (issue 25): the needle rests at the top, the number says the value, marked ▶.
+    assert app.gauge.bounds == (0, 20) and app.gauge.value == round(100 * expected.std_error, 2)
+    assert app.gauge.format == "{value} % ▶"
+    app.case_preset = "Fig. 4: α = 0.1, smooth"
+    assert app.gauge.bounds == (0, 20) and app.gauge.format == "{value} %"
+    app.case_preset = "Fig. 11: α = 0.20, step h_s = 10"
     assert "lift off" in app.verdict_pane.object
     assert "guideline was not stated" in app.verdict_pane.object
 

@@ -108,10 +108,13 @@ def test_presentation_mode_from_the_link_sets_large_type_and_the_one_screen_layo
     assert app.plots.deflection.xaxis[0].major_label_text_font_size == "18px"
     layout = app._outputs()
     assert not any(isinstance(item, pn.Card) and item.title == "What am I looking at?" for item in layout)
-    plots_row = next(item for item in layout if isinstance(item, pn.Row) and len(item) == 2
-                     and all(isinstance(pane, pn.pane.Bokeh) for pane in item))  # fmt: skip
-    assert [pane.object for pane in plots_row] == [app.plots.deflection, app.plots.error]
-    assert "18px !important" in app.template().config.raw_css[0]
+    key = layout[1][1]  # beside the gauge: the verdict's row, then the two key plots, in boxes of fixed height
+    assert key.height == 294 and key[0].height == 44 and key[1].height == 250
+    assert [pane.object for pane in key[1]] == [app.plots.deflection, app.plots.error]
+    strip = [item[0][0].name for item in layout[0]]  # α, γ, κ and h_s always on screen, their words short
+    assert strip == ["α: speed", "γ: frequency ratio", "κ: mass ratio", "h_s: step at entry"]
+    page = app.template()
+    assert "18px !important" in page.config.raw_css[0] and page.collapsed_sidebar and not page.theme_toggle
 
 
 def test_the_normal_page_keeps_the_intro_and_ordinary_type(app):

@@ -71,8 +71,13 @@ def test_the_interaction_map_draws_the_threshold_and_the_guideline(studies):
     interaction.run(blocking=True)
     data = interaction.outcome
     assert data["std_error"].shape == (4, 4) and data["complete"]
-    layers = list(interaction.plot().object)
-    assert isinstance(layers[0], hv.QuadMesh) and len(layers) == 3  # σ_ε, its 5 % contour, the guideline
+    view = interaction.plot()
+    overlay = view[0].object[()]  # the map overlaid with the case on screen, ringed
+    layers = list(overlay)
+    assert isinstance(layers[0], hv.QuadMesh) and len(layers) == 4  # σ_ε, its 5 % contour, the guideline, the case
+    assert list(layers[3].data[["alpha", "gamma"]].itertuples(index=False, name=None)) == [(app.alpha, app.gamma)]
+    assert layers[0].opts["nonselection_alpha"] == 1.0  # a click loads a case and does not fade the map
+    assert "click a cell to load that case" in view[1].object
     interaction.load(0.2, 1.5)
     assert (app.alpha, app.gamma) == (0.2, 1.5)
 

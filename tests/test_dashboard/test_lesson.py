@@ -1,0 +1,93 @@
+"""The lesson (issue 25) without a browser: the pinned case, the crossing's frames, the one-line verdict, the
+fixed gauge, and links that restore the tab and the pinned case."""
+
+import numpy as np
+import pytest
+from panel.io.location import Location
+
+from core import Case, simulate
+from core.frames import crossing_frames
+from dashboard.explorer import CHOOSE, Explorer
+from dashboard.presets import BRIDGES, CASES
+
+
+def test_a_pinned_case_stays_grey_while_the_sliders_move_and_a_second_pin_replaces_it():
+    app = Explorer()
+    app.alpha = 0.15
+    app.pin()
+    assert app.pinned == "0.15,1,0.32,0.05,0.02,0"
+    app.alpha = 0.1
+    pinned = simulate(Case(alpha=0.15))
+    ghost = app.plots.sources["pinned_deflection"].data
+    np.testing.assert_allclose(ghost["y"], pinned.y_coupled)
+    np.testing.assert_allclose(app.plots.sources["deflection"].data["y_coupled"], simulate(Case()).y_coupled)
+    label = app.plots.figure("deflection") and app.plots._pinned_labels["deflection"]
+    assert label.visible and label.text.startswith("A (grey): α 0.15, γ 1, κ 0.32")
+    assert "A (grey): α 0.15" in app._compare_verdicts["A"].object and "B: the case on screen" in \
+        app._compare_verdicts["B"].object  # fmt: skip
+    assert app.compare_plots["A"].sources["deflection"].data["y_coupled"] == pytest.approx(pinned.y_coupled)
+    app.gamma = 0.8
+    app.pin()  # the second pin replaces the first
+    assert app.pinned == "0.1,0.8,0.32,0.05,0.02,0"
+    np.testing.assert_allclose(app.plots.sources["pinned_deflection"].data["y"], simulate(Case(gamma=0.8)).y_coupled)
+    app.pinned = ""
+    assert not app.plots.sources["pinned_deflection"].data["x"] and not label.visible
+
+
+def test_a_link_restores_the_tab_and_the_pinned_case_and_refuses_a_bad_one():
+    app = Explorer(location=Location(search="?alpha=0.12&pinned=0.2,1,0.32,0.05,0.02,0&tab=A | B"))
+    assert app.status == "" and app.tab == "A | B"
+    tabs = app._main()
+    assert tabs._names[tabs.active] == "A | B"
+    np.testing.assert_allclose(app.plots.sources["pinned_deflection"].data["y"], simulate(Case(alpha=0.2)).y_coupled)
+    assert "pinned=0.2%2C1%2C0.32%2C0.05%2C0.02%2C0" in app._location.search and "tab=A+%7C+B" in app._location.search
+    tabs.active = tabs._names.index("Interaction map")
+    assert app.tab == "Interaction map" and "tab=Interaction+map" in app._location.search
+    bad = Explorer(location=Location(search="?pinned=0.2,1,99,0.05,0.02,0&tab=Nowhere"))
+    assert "pinned = 0.2,1,99" in bad.status and "kappa = 99 is out of range" in bad.status
+    assert "tab = Nowhere (not one of the tabs)" in bad.status
+    assert bad.plots.sources["pinned_deflection"].data["x"] == []
+
+
+def test_the_crossing_frames_follow_the_solved_histories():
+    result = simulate(Case(vehicle="two-axle", bump=2.0))
+    frames = crossing_frames(result, frames=120)
+    span = result.crossing.bridge.span
+    middle = int(np.argmin(np.abs(frames["x"] - span / 2)))
+    picks = np.searchsorted(result.t, frames["t"])
+    np.testing.assert_allclose(frames["deflection"][:, middle], result.y_coupled[picks] * result.static_deflection,
+                               rtol=0, atol=1e-12 * frames["largest"])  # fmt: skip
+    np.testing.assert_allclose(frames["wheel_load"], result.load_coupled[:, picks].T)
+    assert frames["wheel_x"][0, 0] == pytest.approx(0.0) and frames["wheel_x"][-1, 0] == pytest.approx(
+        result.x[-1])  # the leading wheel from the entry to the end
+    assert np.all(frames["deflection"][:, [0, -1]] == pytest.approx(0, abs=1e-15))  # pinned ends
+    with pytest.raises(ValueError, match="frames = 1 is out of range"):
+        crossing_frames(result, frames=1)
+
+
+def test_the_animation_is_filled_from_the_result_and_its_cursors_sit_on_the_time_plots():
+    app = Explorer()
+    view = app.crossing_view
+    assert len(view.store.data["t"]) == 300 and view.slider.end == 299
+    for name in ("deflection", "error", "loads"):
+        assert app.plots.cursors[name] in app.plots.figure(name).center + app.plots.figure(name).renderers
+    assert all(cursor.location == 0.0 for cursor in view.cursors)  # the first frame: the entry
+    assert view.packed.data["wheels"] == [1] and view.toggle.label == "▶ Play"
+
+
+def test_the_projector_verdict_is_one_line_and_the_rest_waits_behind_the_badge():
+    app = Explorer(location=Location(search="?present=1&bump=10"))
+    verdict = app.verdict_pane.object
+    assert "σ_ε = 630.17 % &gt; 5 %" in verdict and verdict.count("<p>") == 1
+    assert "Why? 3 notes" in app._notes.object and "lift off" in app._notes.object
+    assert app.gauge.value == 630.17 and app.gauge.bounds == (0, 20) and app.gauge.format == "{value} % ▶"
+
+
+def test_a_bridge_preset_that_changes_the_case_clears_the_case_preset():
+    app = Explorer()
+    paper, other = list(CASES)[0], list(BRIDGES)[1]
+    app.case_preset = paper
+    app.bridge_preset = list(BRIDGES)[0]  # the paper's own bridge: still the paper's case
+    assert app.case_preset == paper
+    app.bridge_preset = other
+    assert app.case_preset == CHOOSE
