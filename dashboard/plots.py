@@ -22,10 +22,11 @@ MEASURES = {"std_error": "spread of the error σ_ε (%)", "max_error": "largest 
 PROJECTOR_FONTS = {"title": 20, "labels": 20, "ticks": 18, "legend": 18}
 
 
-def for_the_page(element, large: bool = False):
-    """A study's plot as the page shows it: the legend outside, the mouse wheel left to scroll the page (zoom is
-    a tool to pick), and on a projector 18 px ticks and larger labels."""
-    options = {"legend_position": "right", "active_tools": ["pan"]}
+def for_the_page(element, large: bool = False, legend: bool = True):
+    """A study's plot as the page shows it: the legend outside (or none), the mouse wheel left to scroll the page
+    (zoom is a tool to pick), and on a projector 18 px ticks and larger labels."""
+    options = {"legend_position": "right", "active_tools": ["pan", "tap"]} if legend else \
+        {"show_legend": False, "active_tools": ["pan", "tap"]}  # fmt: skip
     if large:
         options["fontsize"] = PROJECTOR_FONTS
     return element.opts(hv.opts.Overlay(**options))
@@ -52,13 +53,6 @@ def family(table, x: str, family_name: str, measure: str = "std_error", family_l
     )  # fmt: skip
 
 
-def marker(x: str, measure: str, point: tuple):
-    """The case on screen, as one point on a study's curves (empty when there is none)."""
-    dims = [hv.Dimension(x, label=PARAMETER_LABELS[x]), hv.Dimension("value", label=MEASURES[measure])]
-    return hv.Points([point] if point else [], kdims=dims, label="the case on screen").opts(
-        size=16, color="black", marker="circle", fill_color="white", line_width=3)
-
-
 def interaction_map(data: dict):
     """σ_ε over two parameters as a heatmap, with its 5 % contour and the paper's guideline boundary."""
     x_dim = hv.Dimension(data["x_name"], label=PARAMETER_LABELS[data["x_name"]])
@@ -76,19 +70,12 @@ def interaction_map(data: dict):
         layers.append(hv.operation.contours(guide, levels=[0.5], filled=False).opts(
             color="#ff7f0e", line_width=3, line_dash="dashed"))  # fmt: skip
     title = "σ_ε (%) over the plane; white: 5 %; orange dashed: the guideline"
-    return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=420, title=title, framewise=True))
+    return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=420, title=title))
 
 
 MAP_KEY = ("The colour is σ_ε, the spread of the error of ignoring interaction, in percent. The white line is "
            "the 5 % threshold; the orange dashed line is where the paper's guideline changes its verdict. The "
            "ringed point is the case on screen; click a cell to load that case.")  # fmt: skip
-
-
-def map_marker(x_name: str, y_name: str, point):
-    """The case on screen on the interaction map (empty when there is none)."""
-    dims = [hv.Dimension(x_name, label=PARAMETER_LABELS[x_name]), hv.Dimension(y_name, label=PARAMETER_LABELS[y_name])]
-    return hv.Points([point] if point else [], kdims=dims, label="the case on screen").opts(
-        size=18, color="white", marker="circle", fill_color="black", line_width=3)
 
 
 def distribution(study) -> hv.Overlay:

@@ -17,6 +17,7 @@ import holoviews as hv
 import numpy as np
 import panel as pn
 import param
+from bokeh.models import ColumnDataSource
 
 from core.effects import parse_effects
 from core.montecarlo import monte_carlo
@@ -163,13 +164,13 @@ class FamilyStudy(_Study):
 
     def __init__(self, explorer, **params):
         super().__init__(explorer, **params)
-        self._marked = hv.streams.Pipe(data=None)  # the case on screen, as a point on the curves
+        self._marked = ColumnDataSource({"x": [], "y": []})  # the case on screen, as a point on the curves
 
     def mark(self, result) -> None:
         """Show ``result``'s case on the curves: at its value of the horizontal axis and its σ_ε (or max|ε|)."""
-        point = (float(getattr(result.case, self.x)), 100 * float(getattr(result, self.measure)))
-        if point != self._marked.data:
-            self._marked.send(point)
+        point = {"x": [float(getattr(result.case, self.x))], "y": [100 * float(getattr(result, self.measure))]}
+        if point != dict(self._marked.data):
+            self._marked.data = point
 
     def _values(self):
         if self.x == self.family:
@@ -188,10 +189,15 @@ class FamilyStudy(_Study):
         )
         tap = hv.streams.Tap(source=element)
         tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
-        x, measure = self.x, self.measure
-        here = hv.DynamicMap(lambda data: plots.marker(x, measure, data), streams=[self._marked])
-        return pn.pane.HoloViews(plots.for_the_page(element * here, self._explorer.present),
-                                 sizing_mode="stretch_width")  # fmt: skip
+        if self._explorer.result is not None:
+            self.mark(self._explorer.result)
+        element = plots.for_the_page(element, self._explorer.present).opts(hv.opts.Overlay(hooks=[self._ring]))
+        return pn.pane.HoloViews(element, sizing_mode="stretch_width")
+
+    def _ring(self, plot, element) -> None:
+        """The case on screen, ringed: a source of its own on the drawn figure (moving it redraws one point)."""
+        plot.state.scatter("x", "y", source=self._marked, size=16, fill_color="white", line_color="black",
+                           line_width=3)  # fmt: skip
 
     def load(self, x: float | None, y: float | None) -> None:
         """Load the case nearest to a clicked point (x, y in the plot's units) into the main view."""
@@ -219,16 +225,23 @@ class MapStudy(_Study):
 
     def __init__(self, explorer, **params):
         super().__init__(explorer, **params)
-        self._marked = hv.streams.Pipe(data=None)  # the case on screen, ringed on the map
+        # The case on screen, ringed on the map: a Bokeh source of its own, added to the drawn figure by a hook,
+        # so that moving it redraws one point, not the map (a HoloViews update re-lays the plot out).
+        self._marked = ColumnDataSource({"x": [], "y": []})
 
     def mark(self, result) -> None:
         """Ring ``result``'s case on the map, at its values of the two axes."""
         data = self.outcome
         if data is None or result.case is None:
             return
-        point = (float(getattr(result.case, data["x_name"])), float(getattr(result.case, data["y_name"])))
-        if point != self._marked.data:
-            self._marked.send(point)
+        point = {"x": [float(getattr(result.case, data["x_name"]))], "y": [float(getattr(result.case, data["y_name"]))]}
+        if point != dict(self._marked.data):
+            self._marked.data = point
+
+    def _ring(self, plot, element) -> None:
+        """The case on screen, ringed (as :meth:`FamilyStudy._ring`)."""
+        plot.state.scatter("x", "y", source=self._marked, size=18, fill_color="black", line_color="white",
+                           line_width=3)  # fmt: skip
 
     def _values(self):
         if self.x == self.y:
@@ -250,10 +263,9 @@ class MapStudy(_Study):
         tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
         if self._explorer.result is not None:
             self.mark(self._explorer.result)
-        here = hv.DynamicMap(lambda data, names=(data["x_name"], data["y_name"]): plots.map_marker(*names, data),
-                             streams=[self._marked])  # fmt: skip
-        return pn.Column(pn.pane.HoloViews(plots.for_the_page(element * here, self._explorer.present),
-                                           sizing_mode="stretch_width"),
+        element = plots.for_the_page(element, self._explorer.present, legend=False).opts(
+            hv.opts.Overlay(hooks=[self._ring]))
+        return pn.Column(pn.pane.HoloViews(element, sizing_mode="stretch_width"),
                          pn.pane.Markdown(plots.MAP_KEY, styles={"font-size": "0.9em"}), sizing_mode="stretch_width")
 
     def load(self, x: float | None, y: float | None) -> None:
