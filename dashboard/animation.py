@@ -55,7 +55,7 @@ if (toggle.active) {
 """
 
 
-def frame_store(frames: dict, result, x_axis: str = "time") -> tuple[dict, dict]:
+def frame_store(frames: dict, result, x_axis: str = "time", units: str = "paper") -> tuple[dict, dict]:
     """The columns for ``frames`` (core.frames.crossing_frames of ``result``): each frame's instant, cursor and
     clock; and everything drawn, in the drawing's units (x in m; vertically, the deepest dip of the deck is 1),
     frame by frame, flattened into one array each (a source of one row)."""
@@ -70,7 +70,8 @@ def frame_store(frames: dict, result, x_axis: str = "time") -> tuple[dict, dict]
     left = np.stack([wheel_x[:, owners == v].min(axis=1) - 1.0 for v in range(1, vehicles + 1)], axis=1)
     right = np.stack([wheel_x[:, owners == v].max(axis=1) + 1.0 for v in range(1, vehicles + 1)], axis=1)
     t = frames["t"]
-    cursor = t if x_axis == "time" else np.interp(t, result.t, result.x / result.crossing.bridge.span)
+    along = result.x if units == "physical" else result.x / result.crossing.bridge.span  # as the time plots show it
+    cursor = t if x_axis == "time" else np.interp(t, result.t, along)
     return {"t": t, "cursor": cursor, "clock": [f"t = {value:.3f} s" for value in t]}, {
             "deck": [deck.ravel()], "wheel_x": [wheel_x.ravel()], "wheel_y": [wheel_y.ravel()],
             "arrow_top": [arrow_top.ravel()], "body_left": [left.ravel()], "body_right": [right.ravel()],
@@ -129,9 +130,9 @@ class CrossingView:
         self.layout = column(plot, row(self.toggle, self.slider, sizing_mode="stretch_width"),
                              sizing_mode="stretch_width")  # fmt: skip
 
-    def update(self, frames: dict, result, x_axis: str = "time") -> None:
+    def update(self, frames: dict, result, x_axis: str = "time", units: str = "paper") -> None:
         """Show a new crossing (its frames from core.frames); the frame shown stays where it was, if it can."""
-        store, packed = frame_store(frames, result, x_axis)
+        store, packed = frame_store(frames, result, x_axis, units)
         count = len(store["t"])
         owners = wheel_owners(result)
         vehicles = packed["vehicles"][0]

@@ -110,6 +110,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     x_axis = param.Selector(
         default="time", objects={"time t (s)": "time", "position x/L": "position"}, label="Horizontal axis"
     )
+    units = param.Selector(default="paper", objects={"the paper's: y/y_st, P/P_static, x/L": "paper",
+                                                     "physical: mm, kN, m": "physical"}, label="Plots in units")
 
     case_preset = param.Selector(default=CHOOSE, objects=[CHOOSE, *CASES], label="Case from the paper")
     bridge_preset = param.Selector(default=CHOOSE, objects=[CHOOSE, *BRIDGES], label="Bridge")
@@ -793,11 +795,11 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         if pinned is None:
             self.plots.show_pinned(None, "")
             return
-        self.plots.show_pinned(live.frame(pinned, self.x_axis, self.axle), self.pinned_label())
+        self.plots.show_pinned(live.frame(pinned, self.x_axis, self.axle, self.units), self.pinned_label())
         if self.result is None:
             return
         for side, result in (("A", pinned), ("B", self.result)):
-            self.compare_plots[side].update(live.frame(result, self.x_axis, self.axle))
+            self.compare_plots[side].update(live.frame(result, self.x_axis, self.axle, self.units))
             kind, line = verdict_line(result) if self.present else verdict(result)
             words = self.pinned_label() if side == "A" else "B: the case on screen"
             self._compare_verdicts[side].object = notice(f"**{words}**\n\n{line}" if not self.present else
@@ -816,16 +818,16 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self.effect_x = round(min(max(float(x), 0.0), self.result.crossing.bridge.span), 1)
 
     # -- views ----------------------------------------------------------------------------
-    @param.depends("result", "x_axis", "axle", watch=True)
+    @param.depends("result", "x_axis", "axle", "units", watch=True)
     def _redraw(self):
         self.dispatch(self._draw)
 
     def _draw(self):
         if self.result is None:
             return
-        self.plots.update(live.frame(self.result, self.x_axis, self.axle))
+        self.plots.update(live.frame(self.result, self.x_axis, self.axle, self.units))
         try:
-            self.crossing_view.update(crossing_frames(self.result), self.result, self.x_axis)
+            self.crossing_view.update(crossing_frames(self.result), self.result, self.x_axis, self.units)
         except ValueError:  # a result whose samples cannot be replayed (a time step of its own): no animation
             pass
         self._show_indicators()

@@ -20,9 +20,8 @@ TRAFFIC = ("platoon", "gap_m", "braking", "meeting")
 BEAM = ("bearing_stiffness", "haunch", "damage_at", "damage_length", "damage_loss")
 HAUNCH_SHARE = 0.15  # a haunch reaches this share of each span on either side of a pier
 # What a shared link carries, in the order it is applied: the model and bridge, then the case.
-URL_PARAMETERS = MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + ("x_axis", "realisations", "present",
-                                                                        "show_effects", "effect_kind", "effect_x",
-                                                                        "pinned", "tab")
+URL_PARAMETERS = MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + (
+    "x_axis", "units", "realisations", "present", "show_effects", "effect_kind", "effect_x", "pinned", "tab")
 BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", "Modes from a file": "file"}
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),
                    "vehicle_mass": (0.5, 5000.0), "vehicle_frequency": (0.05, 50.0), "speed": (0.5, 2000.0),

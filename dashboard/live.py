@@ -30,12 +30,28 @@ FONTS = {False: {"title": "14px", "axis": "14px", "ticks": "12px", "legend": "13
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 AXLE_COLORS = list(Category10[10])
 GHOST = "#9a9a9a"  # the pinned case, beneath the live curves
+# Each time plot's y label: (physical units?, projector?) → label.
+Y_LABELS = {
+    "deflection": {(False, False): "deflection y / y_st (downward)", (False, True): "y / y_st (down)",
+                   (True, False): "deflection (mm, downward)", (True, True): "y (mm, down)"},
+    "error": {(False, False): "error ε (% of y_st)", (False, True): "ε (% of y_st)",
+              (True, False): "error ε (% of y_st)", (True, True): "ε (% of y_st)"},
+    "loads": {(False, False): "wheel load P / static load", (False, True): "P / P_static",
+              (True, False): "wheel load P (kN)", (True, True): "P (kN)"},
+}  # fmt: skip
 
 
-def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
+UNITS = ("paper", "physical")  # y/y_st and P/P_static, as the paper; or mm, kN and m
+
+
+def frame(result, x_axis: str = "time", axle: int = 1, units: str = "paper") -> dict:
     """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one;
-    0 for every axle)."""
+    0 for every axle). With ``units`` "physical", deflections in mm, loads in kN and positions in m."""
     static = result.crossing.vehicle.static_loads[:, None]
+    physical = units == "physical"
+    deflection_scale = 1000 * result.static_deflection if physical else 1.0  # y/y_st → mm
+    load_scale = static / 1000 if physical else np.ones_like(static)  # P/P_static → kN, wheel by wheel
+    span = result.crossing.bridge.span
     axles = len(static)
     every = axle == 0 and axles > 1
     index = min(max(axle, 1), axles) - 1
@@ -51,30 +67,31 @@ def frame(result, x_axis: str = "time", axle: int = 1) -> dict:
     colors = ([AXLE_COLORS[(number - 1) % len(AXLE_COLORS)] for number, _ in owners] if vehicles > 1
               else [AXLE_COLORS[i % len(AXLE_COLORS)] for i in range(axles)])  # fmt: skip
     key = X_AXES[x_axis][0]
-    along = result.x / result.crossing.bridge.span
+    along = result.x / (1.0 if physical else span)
     shown = [flight for flight in result.flights if every or flight[0] == index]
     ends = [(start, end if np.isfinite(end) else float(result.t[-1])) for _, start, end in shown]
     if key == "x_over_l":  # where the leading wheel is then
         ends = [(float(np.interp(start, result.t, along)), float(np.interp(end, result.t, along)))
                 for start, end in ends]
-    top = float(np.max(result.load_coupled / static)) if ends else 0.0
+    top = float(np.max(result.load_coupled / static * load_scale)) if ends else 0.0
     return {
         "flights": {"left": [start for start, _ in ends], "right": [end for _, end in ends], "top": [top] * len(ends)},
         "axle_labels": [f"vehicle {number}, axle {own}" for number, own in owners],
         "axle_colors": colors,
         "x_axis": x_axis,
         "t": result.t,
-        "x_over_l": result.x / result.crossing.bridge.span,
-        "y_constant_force": result.y_constant_force,
-        "y_initial": result.y_initial,
-        "y_coupled": result.y_coupled,
+        "x_over_l": along,
+        "y_constant_force": result.y_constant_force * deflection_scale,
+        "y_initial": result.y_initial * deflection_scale,
+        "y_coupled": result.y_coupled * deflection_scale,
         "error_percent": 100 * result.error,
-        "load_initial": (result.load_initial / static)[index],
-        "load_coupled": (result.load_coupled / static)[index],
+        "load_initial": (result.load_initial / static * load_scale)[index],
+        "load_coupled": (result.load_coupled / static * load_scale)[index],
         "load_title": title,
         "every_axle": every,
-        "loads_initial": result.load_initial / static,
-        "loads_coupled": result.load_coupled / static,
+        "loads_initial": result.load_initial / static * load_scale,
+        "loads_coupled": result.load_coupled / static * load_scale,
+        "units": units,
         "residuals": np.asarray(result.residuals, dtype=float),
         "windows": result.windows,
         "window_passes": result.window_passes,
@@ -276,9 +293,15 @@ class CasePlots:
         """Titles and axis labels that follow the data (set only when they change: each is a message)."""
         plot = self._built[name]
         if name in ("deflection", "error", "loads"):
+            physical = data.get("units") == "physical"
             label = X_AXES[data["x_axis"]][1]
+            if physical and data["x_axis"] == "position":
+                label = "position of the leading wheel x (m)"
             if plot.xaxis[0].axis_label != label:
                 plot.xaxis.axis_label = label
+            y_label = Y_LABELS[name][(physical, self.large)]
+            if plot.yaxis[0].axis_label != y_label:
+                plot.yaxis.axis_label = y_label
         if name == "loads" and plot.title.text != data["load_title"]:
             plot.title.text = data["load_title"]
         if name == "deflection":  # when the two curves coincide the legend says so, and both stay visible

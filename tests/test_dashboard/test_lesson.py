@@ -91,3 +91,21 @@ def test_a_bridge_preset_that_changes_the_case_clears_the_case_preset():
     assert app.case_preset == paper
     app.bridge_preset = other
     assert app.case_preset == CHOOSE
+
+
+def test_the_plots_in_physical_units_show_millimetres_kilonewtons_and_metres():
+    app = Explorer()
+    result = simulate(Case())
+    app.units = "physical"
+    deflection = app.plots.sources["deflection"].data
+    np.testing.assert_allclose(deflection["y_coupled"], 1000 * result.static_deflection * result.y_coupled)
+    np.testing.assert_allclose(app.plots.sources["loads"].data["coupled"], result.load_coupled[0] / 1000)
+    assert app.plots.figure("deflection").yaxis[0].axis_label == "deflection (mm, downward)"
+    assert app.plots.figure("loads").yaxis[0].axis_label == "wheel load P (kN)"
+    app.x_axis = "position"
+    assert app.plots.sources["deflection"].data["x"][-1] == pytest.approx(result.x[-1])
+    assert app.plots.figure("error").xaxis[0].axis_label == "position of the leading wheel x (m)"
+    assert app.crossing_view.store.data["cursor"][-1] == pytest.approx(result.x[-1])  # the cursor in metres too
+    assert "units=physical" in "&".join(f"{k}={v}" for k, v in app.query().items())
+    app.units = "paper"
+    assert app.plots.figure("deflection").yaxis[0].axis_label == "deflection y / y_st (downward)"
