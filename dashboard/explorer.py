@@ -248,7 +248,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._family_study, self._map_study = FamilyStudy(self), MapStudy(self)
         self._roughness_study, self._platoon_study = RoughnessStudy(self), PlatoonStudy(self)
         self._drive_by_study = DriveByStudy(self)
-        self._link_note = self.apply_query(links.query_of(location.search), links.dropped_keys(location.search)) \
+        incoming = links.query_of(location.search) if location is not None else {}
+        self._link_note = self.apply_query(incoming, links.dropped_keys(location.search)) \
             if location is not None else ""  # fmt: skip
         self.status = self._link_note
         self.plots.large = self.present  # before any figure is built
@@ -269,7 +270,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self._solve()
         if location is not None:
             self.param.watch(self._publish_query, list(URL_PARAMETERS))
+            for study, names in self._linked_studies():
+                study.param.watch(self._publish_query, [*names, "outcome"])
             self._publish_query()
+            self._rerun_linked_study(incoming)
         if self._document is not None:
             pn.state.on_session_destroyed(self._session_destroyed)
 
@@ -617,8 +621,40 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
     # -- the URL --------------------------------------------------------------------------
     def query(self) -> dict[str, str]:
-        """The inputs a shared link carries."""
-        return {name: links.encode(getattr(self, name)) for name in URL_PARAMETERS}
+        """The inputs a shared link carries: the case's, and the two studies' own, with whether the study on
+        the tab shown has been run (a reload runs it again)."""
+        query = {name: links.encode(getattr(self, name)) for name in URL_PARAMETERS}
+        for study, names in self._linked_studies():
+            query.update({f"{study.link_prefix}_{name}": links.encode(getattr(study, name)) for name in names})
+        shown = {"Parametric study": self._family_study, "Interaction map": self._map_study}.get(self.tab)
+        if shown is not None and shown.outcome is not None:
+            query["study_run"] = "1"
+        return query
+
+    def _linked_studies(self):
+        """The studies whose inputs links carry, and their names."""
+        return ((self._family_study, FamilyStudy.LINKED), (self._map_study, MapStudy.LINKED))
+
+    def _apply_study_query(self, query: dict) -> list:
+        """The studies' inputs from a link; the keys that could not be used, as (name, text, reason)."""
+        problems = []
+        for study, names in self._linked_studies():
+            prefix = study.link_prefix + "_"
+            given = {name.removeprefix(prefix): text for name, text in query.items() if name.startswith(prefix)}
+            values, refused = links.read(study, given, names, {})
+            problems += [(prefix + name, text, reason) for name, text, reason in refused]
+            for name, value in values.items():
+                try:
+                    setattr(study, name, value)
+                except Exception as error:  # a value the parameter refuses keeps the default
+                    problems.append((prefix + name, str(given[name]), shorten(error, 60)))
+        return problems
+
+    def _rerun_linked_study(self, query: dict) -> None:
+        """A link to a study that had been run: run it again, so the page shows its results."""
+        shown = {"Parametric study": self._family_study, "Interaction map": self._map_study}.get(self.tab)
+        if shown is not None and query.get("study_run") == "1":
+            shown.run()
 
     def apply_query(self, query: dict, dropped: int = 0) -> str:
         """Restore inputs from a link, key by key. Returns the message naming what was not applied ("" if all was).
@@ -629,6 +665,10 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                   "vehicle_model": linkable_vehicle,
                   **{name: physical_range(name) for name in PHYSICAL_RANGES}}  # fmt: skip
         values, problems = links.read(self, query, URL_PARAMETERS, checks)
+        problems += self._apply_study_query(query)
+        known = {*URL_PARAMETERS, "study_run", *(f"{study.link_prefix}_{name}" for study, names in
+                                                 self._linked_studies() for name in names)}  # fmt: skip
+        problems += [(name, str(text), "not an input") for name, text in query.items() if name not in known]
         if dropped:
             problems.append(("…", f"{dropped} more keys", f"a link carries at most {links.MAX_KEYS}"))
         with self._synchronising():

@@ -125,7 +125,7 @@ def drive_by(study):
     ]  # fmt: skip
     return hv.Overlay(layers).opts(hv.opts.Overlay(responsive=True, height=380, framewise=True,
                                                    title="The bridge's first frequency as the passing vehicle reads it",
-                                                   legend_position="top_right", xlabel=x_dim.label,
+                                                   xlabel=x_dim.label,
                                                    ylabel=y_dim.label))  # fmt: skip
 
 

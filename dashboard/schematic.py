@@ -15,19 +15,28 @@ def vehicle_svg(vehicle, width: int = 340, height: int = 90) -> str:
     margin = 30
     scale = (width - 2 * margin) / length
     x = width - margin - offsets * scale
-    wheel_y, radius = height - 22, 9
+    height += 14  # two rows of load labels, so that a tridem's do not run together
+    wheel_y, radius = height - 36, 9
+    texts = [f"{load / 1000:.0f} kN" for load in vehicle.static_loads]
+    rows, last_end = [], {0: -np.inf, 1: -np.inf}  # a label goes to the first row where it clears the one before
+    for position, text in sorted(zip(x, texts, strict=True)):
+        half = 3.6 * len(text)  # half its width at 12 px
+        row = 0 if position - half > last_end[0] + 2 else 1
+        last_end[row] = position + half
+        rows.append((position, text, row))
     body_top = 18
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" role="img" '
              f'aria-label="{html.escape(vehicle.name)}">']  # fmt: skip
     left, right = float(x.min()) - 18, float(x.max()) + 18
     parts.append(f'<rect x="{left:.1f}" y="{body_top}" width="{right - left:.1f}" height="26" rx="4" '
                  'fill="#1f4e79" opacity="0.85"/>')  # fmt: skip
-    for position, load in zip(x, vehicle.static_loads, strict=True):
+    for position in x:
         parts.append(f'<line x1="{position:.1f}" y1="{body_top + 26}" x2="{position:.1f}" y2="{wheel_y - radius}" '
                      'stroke="#555" stroke-width="2" stroke-dasharray="3,2"/>')  # fmt: skip
         parts.append(f'<circle cx="{position:.1f}" cy="{wheel_y}" r="{radius}" fill="#333"/>')
-        parts.append(f'<text x="{position:.1f}" y="{height - 2}" font-size="10" text-anchor="middle">'
-                     f"{load / 1000:.0f} kN</text>")  # fmt: skip
+    for position, text, row in rows:
+        parts.append(f'<text x="{position:.1f}" y="{height - 16 + 14 * row}" font-size="12" text-anchor="middle">'
+                     f"{text}</text>")  # fmt: skip
     parts.append(f'<line x1="0" y1="{wheel_y + radius}" x2="{width}" y2="{wheel_y + radius}" stroke="#999"/>')
     parts.append("</svg>")
     return "".join(parts)

@@ -155,6 +155,9 @@ def _complete(outcome) -> bool:
 class FamilyStudy(_Study):
     """σ_ε (or max|ε|) against one parameter, one curve per value of another, as in the paper's Figs 6–10."""
 
+    link_prefix = "family"
+    LINKED = ("x", "x_values", "family", "family_values", "measure")  # what a link carries of it
+
     x = param.Selector(default="gamma", objects=CHOICES, label="Horizontal axis")
     x_values = param.String(default="0.25:2.0:36", label="Its values (list or START:STOP:COUNT)")
     family = param.Selector(default="alpha", objects=CHOICES, label="Family")
@@ -217,6 +220,9 @@ class FamilyStudy(_Study):
 
 class MapStudy(_Study):
     """σ_ε over the plane of two parameters, with the 5 % contour and the paper's guideline."""
+
+    link_prefix = "map"
+    LINKED = ("x", "x_values", "y", "y_values")
 
     x = param.Selector(default="alpha", objects=CHOICES, label="Horizontal axis")
     x_values = param.String(default="0.05:0.2:16", label="Its values")
@@ -316,8 +322,8 @@ class RoughnessStudy(_Study):
         for label, row in study.daf_statistics().items():
             text += (f" DAF of the {label.replace('@', ' at x = ')} m: mean **{row['mean']:.3f}**, 5–95 % "
                      f"{row['p5']:.3f}–{row['p95']:.3f}.")  # fmt: skip
-        return pn.Column(pn.pane.Markdown(text), pn.pane.HoloViews(plots.distribution(study)),
-                         sizing_mode="stretch_width")  # fmt: skip
+        drawn = plots.for_the_page(plots.distribution(study), self._explorer.present)
+        return pn.Column(pn.pane.Markdown(text), pn.pane.HoloViews(drawn), sizing_mode="stretch_width")
 
     def __panel__(self):
         controls = pn.Param(self._explorer.param, parameters=["realisations"], show_name=False,
@@ -385,7 +391,8 @@ class PlatoonStudy(_Study):
                 "the distance the traffic travels in one period of the bridge's first mode (the spacing is a "
                 "vehicle's length between its axles plus the gap): each arrives in step with the vibration the "
                 "one before left.")  # fmt: skip
-        return pn.Column(pn.pane.HoloViews(plots.platoon(table, column, label, marks), sizing_mode="stretch_width"),
+        drawn = plots.for_the_page(plots.platoon(table, column, label, marks), self._explorer.present)
+        return pn.Column(pn.pane.HoloViews(drawn, sizing_mode="stretch_width"),
                          pn.pane.Markdown(text, styles={"font-size": "0.85em"}), sizing_mode="stretch_width")
 
     def __panel__(self):
@@ -444,7 +451,8 @@ class DriveByStudy(_Study):
                 "(the shaded band): a slower crossing resolves more finely. The vehicle's own frequencies must lie "
                 f"outside the band, or they are what is read. Zone: {study.length_m:g} m centred at "
                 f"{study.at_m:g} m.")  # fmt: skip
-        return pn.Column(pn.pane.HoloViews(plots.drive_by(study), sizing_mode="stretch_width"),
+        return pn.Column(pn.pane.HoloViews(plots.for_the_page(plots.drive_by(study), self._explorer.present),
+                                           sizing_mode="stretch_width"),
                          pn.pane.Markdown(text, styles={"font-size": "0.85em"}), sizing_mode="stretch_width")
 
     def __panel__(self):

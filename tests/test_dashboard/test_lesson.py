@@ -109,3 +109,39 @@ def test_the_plots_in_physical_units_show_millimetres_kilonewtons_and_metres():
     assert "units=physical" in "&".join(f"{k}={v}" for k, v in app.query().items())
     app.units = "paper"
     assert app.plots.figure("deflection").yaxis[0].axis_label == "deflection y / y_st (downward)"
+
+
+def test_a_tridems_load_labels_do_not_run_together():
+    import re
+
+    from core.vehicles import vehicle
+    from dashboard.schematic import vehicle_svg
+
+    svg = vehicle_svg(vehicle("five-axle", 9.81))
+    labels = [(float(x), float(y), text) for x, y, text in
+              re.findall(r'<text x="([\d.]+)" y="([\d.]+)" font-size="12"[^>]*>([^<]+)</text>', svg)]  # fmt: skip
+    assert len(labels) == 5
+    for row in {y for _, y, _ in labels}:
+        xs = sorted(x for x, y, _ in labels if y == row)
+        assert all(b - a >= 7.2 * 6 for a, b in zip(xs, xs[1:], strict=False))  # 6 characters at 12 px apart
+
+
+def test_a_link_restores_the_studies_inputs_and_runs_the_one_on_its_tab_again():
+    app = Explorer(location=Location(search="?tab=Interaction map"))
+    study = app._map_study
+    study.param.update(x_values="0.05,0.1", y_values="0.5,1")
+    study.run(blocking=True)
+    link = app._location.search
+    assert "map_x_values=0.05%2C0.1" in link and "study_run=1" in link
+    again = Explorer(location=Location(search=link))
+    assert again.status == "" and again.tab == "Interaction map"
+    assert (again._map_study.x_values, again._map_study.y_values) == ("0.05,0.1", "0.5,1")
+    for _ in range(400):  # run again on the page's opening, off the event loop
+        if again._map_study.outcome is not None and not again._map_study.running:
+            break
+        import time
+
+        time.sleep(0.05)
+    np.testing.assert_allclose(again._map_study.outcome["std_error"], study.outcome["std_error"])
+    odd = Explorer(location=Location(search="?family_measure=volume&bogus=3"))
+    assert "family_measure = volume (not one of the choices)" in odd.status and "bogus = 3 (not an input)" in odd.status

@@ -21,8 +21,8 @@ from core import Case
 def test_the_page_loads_with_every_widget_and_plot_and_nothing_else(served_app, watched_page):
     page = watched_page
     open_app(page, served_app)
-    # the six case sliders; the other sidebar tabs are built when first shown
-    expect(page.locator(".noUi-handle")).to_have_count(6)
+    # the six case sliders and the crossing's scrub; the other sidebar tabs are built when first shown
+    expect(page.locator(".noUi-handle")).to_have_count(7)
     assert page.locator("canvas").count() >= 4  # the gauge and three plots (convergence: under Solver)
     expect(page.locator("body")).to_contain_text("Interaction matters here")
     expect(page.locator("body")).to_contain_text("Green & D. Cebon")
