@@ -63,18 +63,23 @@ def frame_store(frames: dict, result, x_axis: str = "time", units: str = "paper"
     deck = -frames["deflection"] / largest  # drawn downward
     x, wheel_x = frames["x"], frames["wheel_x"]
     on = (wheel_x >= 0) & (wheel_x <= x[-1])
-    wheel_y = np.where(on, np.stack([np.interp(wheel_x[k], x, deck[k]) for k in range(len(deck))]), 0.0)
+    spacing = x[1] - x[0]  # the stations are even: the deck under each wheel by one vectorised interpolation
+    place = np.clip(wheel_x / spacing, 0, len(x) - 1)
+    left = np.minimum(place.astype(int), len(x) - 2)
+    share = place - left
+    rows = np.arange(len(deck))[:, None]
+    wheel_y = np.where(on, (1 - share) * deck[rows, left] + share * deck[rows, left + 1], 0.0)
     arrow_top = wheel_y + 0.12 + ARROW_SCALE * np.maximum(frames["wheel_load"], 0) / frames["static_load"]
     owners = np.array([number for number, _ in wheel_owners(result)])
     vehicles = int(owners.max())
-    left = np.stack([wheel_x[:, owners == v].min(axis=1) - 1.0 for v in range(1, vehicles + 1)], axis=1)
-    right = np.stack([wheel_x[:, owners == v].max(axis=1) + 1.0 for v in range(1, vehicles + 1)], axis=1)
+    body_left = np.stack([wheel_x[:, owners == v].min(axis=1) - 1.0 for v in range(1, vehicles + 1)], axis=1)
+    body_right = np.stack([wheel_x[:, owners == v].max(axis=1) + 1.0 for v in range(1, vehicles + 1)], axis=1)
     t = frames["t"]
     along = result.x if units == "physical" else result.x / result.crossing.bridge.span  # as the time plots show it
     cursor = t if x_axis == "time" else np.interp(t, result.t, along)
     return {"t": t, "cursor": cursor, "clock": [f"t = {value:.3f} s" for value in t]}, {
             "deck": [deck.ravel()], "wheel_x": [wheel_x.ravel()], "wheel_y": [wheel_y.ravel()],
-            "arrow_top": [arrow_top.ravel()], "body_left": [left.ravel()], "body_right": [right.ravel()],
+            "arrow_top": [arrow_top.ravel()], "body_left": [body_left.ravel()], "body_right": [body_right.ravel()],
             "wheels": [wheel_x.shape[1]], "vehicles": [vehicles], "stations": [len(x)]}  # fmt: skip
 
 

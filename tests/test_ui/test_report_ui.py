@@ -29,7 +29,7 @@ def test_a_report_renders_offline_and_fetches_nothing(case, tmp_path, page):
 
     label = page.get_by_text("γ = 1.000: σ_ε")
     assert label.count() == 1
-    handle = page.locator(".noUi-handle").first
+    handle = page.locator(".noUi-handle").last  # the γ explorer's (the crossing's scrub comes first)
     handle.focus()
     handle.press("ArrowRight")
     expected = simulate(case.replace(gamma=1.125))
