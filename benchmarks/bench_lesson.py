@@ -72,11 +72,15 @@ def frame_rates(browser) -> None:
               f"fps ({rates['driven'] / rates['idle']:.2f}× the idle page)")  # fmt: skip
 
 
-def latencies(url: str, updates: int = 20) -> list[float]:
-    session = Session(url)
+def latencies(url: str, updates: int = 24, per_session: int = 8, arguments: dict | None = None) -> list[float]:
+    """Step α ``updates`` times, a new session every ``per_session`` (Bokeh's Python client handles messages
+    recursively and lasts a few hundred of them)."""
     alphas = np.round(np.linspace(0.05, 0.3, updates), 4)
-    values = [session.set("Speed parameter", float(alpha)) for alpha in alphas]
-    session.close()
+    values = []
+    for start in range(0, updates, per_session):
+        session = Session(url, arguments)
+        values += [session.set("Speed parameter", float(alpha)) for alpha in alphas[start : start + per_session]]
+        session.close()
     return values
 
 
@@ -94,9 +98,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         server = Server(Path(folder) / "server.log")
         try:
-            latencies(server.url, 4)  # warm: the workers and the compiled kernels
+            latencies(server.url, 4, 4)  # warm: the workers and the compiled kernels
             plain = latencies(server.url)
-            pinned = latencies(server.url + "?pinned=0.2,1,0.32,0.05,0.02,0")
+            pinned = latencies(server.url, arguments={"pinned": "0.2,1,0.32,0.05,0.02,0"})
             again = latencies(server.url)
             print(f"slider to repaint, one session: no pin {describe(plain)} (baseline), then {describe(again)}; "
                   f"with the pinned ghost {describe(pinned)} "

@@ -19,8 +19,9 @@ CONTACT_CHOICES = {"two-way (the paper's)": "two-way", "lift-off: a tyre may lea
 TRAFFIC = ("platoon", "gap_m", "braking", "meeting")
 BEAM = ("bearing_stiffness", "haunch", "damage_at", "damage_length", "damage_loss")
 HAUNCH_SHARE = 0.15  # a haunch reaches this share of each span on either side of a pier
-# What a shared link carries, in the order it is applied: the model and bridge, then the case.
-URL_PARAMETERS = MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + (
+# What a shared link carries, in the order it is applied: the presets' names (a preset applies its values, which
+# the link's own then leave as they are, so the picker keeps its name), the model and bridge, then the case.
+URL_PARAMETERS = ("bridge_preset", "case_preset") + MODEL + TRAFFIC + BEAM + BRIDGE + NONDIMENSIONAL + SOLVER + (
     "x_axis", "units", "realisations", "present", "show_effects", "effect_kind", "effect_x", "pinned", "tab")
 BRIDGE_KINDS = {"Simply supported": "simple", "Continuous spans": "continuous", "Modes from a file": "file"}
 PHYSICAL_RANGES = {"span": (5.0, 200.0), "mass_per_length": (0.5, 100.0), "bridge_frequency": (0.3, 30.0),

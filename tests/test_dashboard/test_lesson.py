@@ -145,3 +145,14 @@ def test_a_link_restores_the_studies_inputs_and_runs_the_one_on_its_tab_again():
     np.testing.assert_allclose(again._map_study.outcome["std_error"], study.outcome["std_error"])
     odd = Explorer(location=Location(search="?family_measure=volume&bogus=3"))
     assert "family_measure = volume (not one of the choices)" in odd.status and "bogus = 3 (not an input)" in odd.status
+
+
+def test_a_link_keeps_the_presets_name():
+    app = Explorer(location=Location(search="?"))
+    app.case_preset = "Fig. 5: α = 0.2, smooth"
+    link = app._location.search
+    assert "case_preset=Fig.+5" in link
+    again = Explorer(location=Location(search=link))
+    assert again.status == "" and again.case_preset == "Fig. 5: α = 0.2, smooth" and again.alpha == 0.2
+    app.gamma = 0.9  # a change by hand: the picker says "—" again, and so does the link
+    assert "case_preset=%E2%80%94" in app._location.search

@@ -99,9 +99,9 @@ class Session:
     recursively, so one session lasts a few hundred messages (about 40 updates): open another.
     """
 
-    def __init__(self, url: str):
+    def __init__(self, url: str, arguments: dict | None = None):
         self._loop = IOLoop()
-        self.session = pull_session(url=url, io_loop=self._loop)
+        self.session = pull_session(url=url, io_loop=self._loop, arguments=arguments)  # arguments: a link's keys
         models = list(self.session.document.models)
         self.sliders = {model.title: model for model in models if isinstance(model, Slider)}
         self.buttons = {model.label: model for model in models if isinstance(model, Button)}

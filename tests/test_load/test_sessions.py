@@ -15,7 +15,7 @@ from core import Case, simulate
 
 pytestmark = pytest.mark.load
 
-SESSIONS, UPDATES = 10, 6  # 6 of α each: cross-talk would show in any; more only lengthens the suite
+SESSIONS, UPDATES = 10, 4  # 4 of α each: cross-talk would show in any; more only lengthens the suite
 ALPHAS = np.round(np.linspace(0.05, 0.24, UPDATES), 3)
 
 

@@ -1,14 +1,16 @@
 """Issue 25 in Chromium at 1280×720: the projector layout holds for every case, the crossing animates, a
 pinned case is drawn beside the live one, and the interaction map keeps its colours after a click."""
 
+import os
 from pathlib import Path
 
-from browser import open_app, open_tab, sigma_percent, wait_for_gauge
+from browser import off_machine, open_app, open_tab, sigma_percent, wait_for_gauge
 from playwright.sync_api import expect
 
 from core import Case
 
 HERE = Path(__file__).parent
+ASSETS = HERE.parents[1] / "assets"
 FONTS_JS = (HERE / "font_sizes.js").read_text()
 KEY = (".vbi-gauge", ".vbi-verdict", ".vbi-notes-badge", ".vbi-deflection", ".vbi-error", ".vbi-loads",
        ".vbi-crossing", ".vbi-play", ".vbi-strip")  # fmt: skip
@@ -51,6 +53,12 @@ CELL_JS = """([x, y]) => {
   return null; }"""
 
 
+def screenshot(page, name: str, tmp_path) -> None:
+    """A picture of the page; with VBI_UPDATE_SCREENSHOTS=1, the README's own in assets/."""
+    target = ASSETS / name if os.environ.get("VBI_UPDATE_SCREENSHOTS") == "1" else tmp_path / name
+    page.screenshot(path=str(target))
+
+
 def _boxes(page) -> dict:
     return {selector: page.locator(selector).first.bounding_box() for selector in KEY}
 
@@ -60,14 +68,18 @@ def _inside(box) -> bool:
         and box["y"] + box["height"] <= 720  # fmt: skip
 
 
-def test_every_key_element_is_on_the_projector_screen_whatever_the_case(served_app, browser):
+def test_every_key_element_is_on_the_projector_screen_whatever_the_case(served_app, browser, tmp_path):
     context = browser.new_context(viewport={"width": 1280, "height": 720})
     page = context.new_page()
+    requests = []
+    page.on("request", lambda request: requests.append(request.url))
     first = None
     for link, case in LINKS.items():
         open_app(page, f"{served_app}?present=1&{link}", showing=case)
         page.wait_for_selector(".vbi-crossing", timeout=30_000)
-        page.wait_for_timeout(700)
+        page.wait_for_timeout(400)
+        if not link:
+            screenshot(page, "dashboard-presentation.png", tmp_path)  # the README's picture
         boxes = _boxes(page)
         outside = {selector: box for selector, box in boxes.items() if not _inside(box)}
         assert outside == {}, f"{link or 'the default case'}: off the 1280×720 screen: {outside}"
@@ -75,6 +87,7 @@ def test_every_key_element_is_on_the_projector_screen_whatever_the_case(served_a
         assert small == [], f"{link}: text below 18 px: {small}"
         first = first or boxes
         assert boxes == first, f"{link}: the layout moved (nothing reflows when a message appears)"
+    assert off_machine(requests) == []
     page.locator(".vbi-notes summary").click()  # the badge opens its notes over the page, which stays put
     expect(page.locator(".vbi-notes-body")).to_contain_text("guideline")
     assert _boxes(page) == first

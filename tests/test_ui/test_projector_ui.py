@@ -7,14 +7,13 @@ import os
 from pathlib import Path
 
 import pytest
-from browser import STATE_JS, off_machine, open_app, sigma_percent, state, wait_for_gauge, wait_until_changed
+from browser import STATE_JS, open_app, sigma_percent, state, wait_for_gauge, wait_until_changed
 
 from core import Case
 from core.parameters import NONDIMENSIONAL
 
 HERE = Path(__file__).parent
 RANGES_JS = (HERE / "figure_ranges.js").read_text()
-FONTS_JS = (HERE / "font_sizes.js").read_text()
 ASSETS = HERE.parents[1] / "assets"
 
 
@@ -97,34 +96,9 @@ def test_a_dragged_slider_redraws_before_it_is_released(served_app, watched_page
     assert page.console_errors == []
 
 
-def _inside(box, width: int, height: int) -> bool:
-    return box is not None and box["x"] >= 0 and box["y"] >= 0 and box["x"] + box["width"] <= width \
-        and box["y"] + box["height"] <= height  # fmt: skip
-
-
 def _screenshot(page, name: str, tmp_path) -> None:
     target = ASSETS / name if os.environ.get("VBI_UPDATE_SCREENSHOTS") == "1" else tmp_path / name
     page.screenshot(path=str(target))
-
-
-def test_presentation_mode_shows_the_gauge_verdict_and_both_key_plots_on_one_1280x720_screen(
-    served_app, browser, tmp_path
-):
-    context = browser.new_context(viewport={"width": 1280, "height": 720})
-    page = context.new_page()
-    requests = []
-    page.on("request", lambda request: requests.append(request.url))
-    open_app(page, served_app + "?present=1")
-    page.wait_for_timeout(1000)
-    for selector in (".vbi-gauge", ".vbi-verdict", ".vbi-deflection", ".vbi-error"):
-        box = page.locator(selector).first.bounding_box()
-        assert _inside(box, 1280, 720), f"{selector} is not on the first screen: {box}"
-    small = [(size, text) for size, text in page.evaluate(FONTS_JS) if size < 18]
-    assert small == [], f"text below 18 px in presentation mode: {small}"
-    assert ranges(page, "vbi-deflection") is not None
-    _screenshot(page, "dashboard-presentation.png", tmp_path)
-    assert off_machine(requests) == []
-    context.close()
 
 
 def test_the_normal_page_screenshot(served_app, browser, tmp_path):
