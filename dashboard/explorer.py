@@ -74,7 +74,7 @@ from .layout import Layout
 from .presets import BRIDGES, CASES, NOTES, STUDIES
 from .schematic import case_beam_svg, traffic_svg, traffic_table, vehicle_svg, vehicle_table
 from .study import DriveByStudy, FamilyStudy, MapStudy, PlatoonStudy, RoughnessStudy
-from .text import HINT_CSS, NOTES_CSS, NOTICE_CSS, VERDICT_LINE_CSS, escape, notice, shorten
+from .text import HINT_CSS, NOTES_CSS, NOTICE_CSS, TABLE_CSS, VERDICT_LINE_CSS, escape, notice, shorten
 from .uploads import Uploads
 from .verdict import verdict, verdict_line
 from .widgets import GAUGE_TOP, ScaleGauge, gauge_options
@@ -200,7 +200,8 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         self.effect_plots = EffectPlots(self.place_section, large=self.present)
         self._deck_result = None  # the result whose effects self.deck holds
         self._daf_brief = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS])
-        self._effects_text = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[HINT_CSS, NOTICE_CSS])
+        self._effects_text = pn.pane.HTML("", sizing_mode="stretch_width",
+                                          stylesheets=[HINT_CSS, NOTICE_CSS, TABLE_CSS])  # fmt: skip
         self._gauge = ScaleGauge(
             label="σ_ε", value=0.0, bounds=(0, GAUGE_TOP), format="{value} %", num_splits=4,
             colors=[(100 * THRESHOLD / GAUGE_TOP, "#2ca02c"), (1, "#d62728")], width=260, height=260,

@@ -69,6 +69,13 @@ NOTES_CSS = """
                   border-radius: 6px; }
 """
 
+# The design effects' tables: legible at a desk, and at 18 px on a projector (PRESENT_CSS sets the size).
+TABLE_CSS = """
+table { font-size: var(--vbi-table-size, 15px); border-collapse: collapse; }
+caption { font-weight: 600; text-align: left; }
+td, th { padding: 2px 8px; }
+"""
+
 HINT_CSS = """
 .vbi-hint { font-size: var(--vbi-hint-size, 12px); color: #333; line-height: 1.3; }
 """
@@ -84,7 +91,8 @@ VERDICT_LINE_CSS = """
 # script sets on the page: hence !important), so these few lines scale the whole page for the back row.
 PRESENT_CSS = """
 :root, body { --bokeh-font-size: 18px !important; --type-ramp-base-font-size: 18px !important;
-              --type-ramp-minus-1-font-size: 16 !important; --vbi-hint-size: 18px; --vbi-notice-size: 20px; }
+              --type-ramp-minus-1-font-size: 16 !important; --vbi-hint-size: 18px; --vbi-notice-size: 20px;
+              --vbi-table-size: 18px; }
 body { font-size: 18px; }
 #main { padding-top: 4px !important; }
 """
