@@ -38,3 +38,26 @@ class Memo:
                 self._values.clear()
             self._values[key] = compute()
         return self._values[key]
+
+
+def in_chunks(work, items, per_chunk: int, *, executor=None, cancelled=None, progress=None) -> tuple[list, bool]:
+    """``work(chunk)`` (a list of rows) for ``items`` taken ``per_chunk`` at a time, the rows in order, and
+    whether every chunk was done. With ``executor`` (a concurrent.futures Executor; ``work`` picklable) the
+    chunks all go there at once and are collected in order; ``cancelled()`` is checked before each chunk is
+    collected, and ``progress(rows done, items)`` called after it; the chunks not collected are cancelled."""
+    chunks = [items[i : i + per_chunk] for i in range(0, len(items), per_chunk)]
+    waiting = [executor.submit(work, chunk) for chunk in chunks] if executor is not None else None
+    rows: list = []
+    complete = True
+    try:
+        for index, chunk in enumerate(chunks):
+            if cancelled is not None and cancelled():
+                complete = False
+                break
+            rows += waiting[index].result() if waiting is not None else work(chunk)
+            if progress is not None:
+                progress(len(rows), len(items))
+    finally:
+        for future in waiting or ():
+            future.cancel()
+    return rows, complete

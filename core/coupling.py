@@ -22,7 +22,6 @@ import numpy as np
 
 from . import compiled
 from .crossing import Grid
-from .profile import exit_step
 
 UPDATES = ("auto", "march", "gmres", "average", "anderson")
 _DIVERGED = 1e8  # relative residual taken as divergence
@@ -359,14 +358,11 @@ def _solve_monolithic(grid: Grid) -> CoupledSolution:
     # Sudden rises under each tyre at its entry become velocity jumps (impulses).
     jumps = np.zeros((steps + 1, size))
     inside: dict[int, list[tuple[float, np.ndarray]]] = {}
-    joint, _ = exit_step(crossing.profile)
-    entries = [(wheel, time, crossing.profile.entry_step) for wheel, time in enumerate(crossing.entry_times())]
-    exits = [(wheel, time, joint) for wheel, time in enumerate(crossing.exit_times())] if joint else []
-    for wheel, time, height in entries + exits:
+    for time, wheel, height, _ in grid.step_events(0):
+        if time > t[-1]:
+            continue
         rise = np.zeros(vehicle.wheels)
         rise[wheel] = height
-        if not rise.any() or time > t[-1]:
-            continue
         jump = np.zeros(size)
         jump[2 * modes + dofs :] = vehicle.entry_velocity(rise)
         _event(t, time, jump, jumps, inside)

@@ -472,22 +472,27 @@ class Grid:
     def steps(self, case: int) -> tuple[np.ndarray, list[tuple[float, int, float]]]:
         """Case ``case``'s road as a continuous elevation (W, n) and its sudden steps (time, wheel, rise): the
         entry step and the exit joint, met by each wheel at its own time, generally between samples."""
-        continuous, events = self._steps(case)
-        return continuous, [event[:3] for event in events]
-
-    def _steps(self, case: int) -> tuple[np.ndarray, list[tuple[float, int, float, float]]]:
-        """:meth:`steps`, each step with where it is (x, m)."""
-        crossing, positions = self.crossings[case], self.positions[case]
+        positions = self.positions[case]
         continuous = self.elevation[case].copy()
-        events = []
+        for rise, where in self._step_places(case):
+            continuous -= rise * (positions >= where)
+        return continuous, [event[:3] for event in self.step_events(case)]
+
+    def _step_places(self, case: int) -> list[tuple[float, float]]:
+        """Case ``case``'s sudden steps as (rise m, where m): the entry step and the exit joint, if any."""
+        crossing = self.crossings[case]
         joint, at = exit_step(crossing.profile)
-        for rise, where, times in ((crossing.profile.entry_step, 0.0, crossing.entry_times()),
-                                   (joint, at, crossing.exit_times())):  # fmt: skip
-            if rise:
-                continuous -= rise * (positions >= where)
-                events += [(float(time), wheel, float(rise), where) for wheel, time in enumerate(times)
-                           if np.isfinite(time)]  # fmt: skip
-        return continuous, sorted(events)
+        return [(rise, where) for rise, where in ((crossing.profile.entry_step, 0.0), (joint, at)) if rise]
+
+    def step_events(self, case: int) -> list[tuple[float, int, float, float]]:
+        """Each wheel's meeting with case ``case``'s steps, in time order: (time, wheel, rise, where)."""
+        crossing = self.crossings[case]
+        events = []
+        for rise, where in self._step_places(case):
+            times = crossing.entry_times() if where == 0.0 else crossing.exit_times()
+            events += [(float(time), wheel, float(rise), where) for wheel, time in enumerate(times)
+                       if np.isfinite(time)]  # fmt: skip
+        return sorted(events)
 
     def step_impulses(self, case: int, applied=None) -> list[tuple[float, np.ndarray]]:
         """The modal velocity jumps (time, Δq̇ (modes,)) that case ``case``'s steps give the bridge: each
@@ -497,7 +502,7 @@ class Grid:
         crossing = self.crossings[case]
         bridge, damping = crossing.bridge, crossing.vehicle.tyre_damping
         jumps = []
-        for i, (time, wheel, rise, where) in enumerate(self._steps(case)[1]):
+        for i, (time, wheel, rise, where) in enumerate(self.step_events(case)):
             jump = damping[wheel] * rise * bridge.shape(np.array([where]))[:, 0] / bridge.modal_masses
             if np.any(jump != 0) and time <= self.t[case, -1] and (applied is None or applied[i]):
                 jumps.append((time, jump))
@@ -526,8 +531,8 @@ class Grid:
 
     def with_impulses_applied(self, applied) -> Grid:
         """The same grid with only the step impulses ``applied`` (None, or one flag per step, for each case)."""
-        if self.impulse_states is None or all(flags is None for flags in applied):
-            return self
+        if self.impulse_states is None or all(flags is None or np.all(flags) for flags in applied):
+            return self  # every impulse: the grid as it is
         changed = object.__new__(Grid)
         changed.__dict__.update(self.__dict__)
         changed.impulse_states = self._impulse_states(applied)

@@ -12,9 +12,11 @@ vehicle's own frequencies should lie outside the band, or they are what is read.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
+from .batch import in_chunks
 from .beam import BeamAsBuilt, damage, layered
 from .validation import check_number
 
@@ -142,19 +144,6 @@ def drive_by(case, losses, at_m: float, length_m: float, coordinate: str | None 
     between tasks (the study then holds the losses done); with ``executor`` (a concurrent.futures Executor) the
     crossings run there, LOSSES_PER_TASK to a task."""
     losses, coordinate = check_drive_by(case, losses, at_m, length_m, coordinate)
-    chunks = [losses[i : i + LOSSES_PER_TASK] for i in range(0, len(losses), LOSSES_PER_TASK)]
-    waiting = [executor.submit(drive_by_rows, case, chunk, at_m, length_m, coordinate) for chunk in chunks] \
-        if executor is not None else None  # fmt: skip
-    rows: list[dict] = []
-    try:
-        for index, chunk in enumerate(chunks):
-            if cancelled is not None and cancelled():
-                break
-            rows += waiting[index].result() if waiting is not None else drive_by_rows(case, chunk, at_m, length_m,
-                                                                                      coordinate)  # fmt: skip
-            if progress is not None:
-                progress(len(rows), len(losses))
-    finally:
-        for future in waiting or ():
-            future.cancel()
+    work = partial(drive_by_rows, case, at_m=at_m, length_m=length_m, coordinate=coordinate)
+    rows, _ = in_chunks(work, losses, LOSSES_PER_TASK, executor=executor, cancelled=cancelled, progress=progress)
     return DriveByStudy(tuple(rows), coordinate, len(losses), float(at_m), float(length_m))

@@ -23,8 +23,7 @@ def crossing_frames(result, frames: int = 300, stations: int = STATIONS) -> dict
     picks = np.unique(np.rint(np.linspace(0, count - 1, min(frames, count))).astype(int))
     bridge = result.crossing.bridge
     x = np.linspace(0.0, bridge.span, stations)
-    deflection = (bridge.shape(x).T @ q[:, picks]).T
-    whole = bridge.shape(x).T @ q
-    return {"t": result.t[picks], "x": x, "deflection": deflection,
+    whole = bridge.shape(x).T @ q  # (stations, n): the deck at every sample, for its deepest dip
+    return {"t": result.t[picks], "x": x, "deflection": whole[:, picks].T,
             "wheel_x": replay.positions[:, replay.entry :][:, picks].T, "wheel_load": result.load_coupled[:, picks].T,
             "static_load": result.crossing.vehicle.static_loads.copy(), "largest": float(np.max(np.abs(whole)))}

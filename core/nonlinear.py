@@ -110,10 +110,15 @@ class _NonlinearGrid:
         self._grid, self._pass = grid, vehicle_pass
         self.initial_loads = vehicle_pass(np.zeros_like(vehicle_pass.continuous), 0.0)[None]
         self.initial_applied = vehicle_pass.applied
+        self._applied, self._with = None, grid  # the impulses the grid below was made for
 
     def bridge_response(self, loads: np.ndarray):
-        """The bridge's response to the last pass's loads, with the step impulses that pass applied."""
-        return self._grid.with_impulses_applied([self._pass.applied]).bridge_response(loads)
+        """The bridge's response to the last pass's loads, with the step impulses that pass applied (their
+        response recomputed only when the pass applied others than the last)."""
+        applied = tuple(self._pass.applied)
+        if self._applied != applied:
+            self._applied, self._with = applied, self._grid.with_impulses_applied([self._pass.applied])
+        return self._with.bridge_response(loads)
 
     def __getattr__(self, name):
         return getattr(self._grid, name)

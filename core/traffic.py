@@ -28,10 +28,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from scipy import linalg
 
+from .batch import in_chunks
 from .validation import check_choice, check_integer, check_number
 from .vehicle import LumpedVehicle
 
@@ -331,23 +333,9 @@ def platoon_study(case, count: int, gaps, *, tol: float | None = None, effects=(
     gaps = check_platoon_study(case, count, gaps)
     effects = parse_effects(effects)
     names = list(PLATOON_ROWS) + [name for effect in effects for name in effect_columns(effect)]
-    chunks = [gaps[i : i + GAPS_PER_TASK] for i in range(0, len(gaps), GAPS_PER_TASK)]
-    done_rows: list[dict] = []
-    complete = True
-    waiting = [executor.submit(platoon_rows, case, count, chunk, tol, effects) for chunk in chunks] \
-        if executor is not None else None  # fmt: skip
-    try:
-        for index, chunk in enumerate(chunks):
-            if cancelled is not None and cancelled():
-                complete = False
-                break
-            rows = waiting[index].result() if waiting is not None else platoon_rows(case, count, chunk, tol, effects)
-            done_rows += rows
-            if progress is not None:
-                progress(len(done_rows), len(gaps))
-    finally:
-        for future in waiting or ():
-            future.cancel()
+    work = partial(platoon_rows, case, count, tol=tol, effects=effects)
+    done_rows, complete = in_chunks(work, gaps, GAPS_PER_TASK, executor=executor, cancelled=cancelled,
+                                    progress=progress)  # fmt: skip
     done = len(done_rows)
     columns = {name: np.full(done, float(getattr(case, name))) for name in NONDIMENSIONAL}
     columns["gap_m"] = gaps[:done]

@@ -80,7 +80,7 @@ def frame_store(frames: dict, result, x_axis: str = "time", units: str = "paper"
     return {"t": t, "cursor": cursor, "clock": [f"t = {value:.3f} s" for value in t]}, {
             "deck": [deck.ravel()], "wheel_x": [wheel_x.ravel()], "wheel_y": [wheel_y.ravel()],
             "arrow_top": [arrow_top.ravel()], "body_left": [body_left.ravel()], "body_right": [body_right.ravel()],
-            "wheels": [wheel_x.shape[1]], "vehicles": [vehicles], "stations": [len(x)]}  # fmt: skip
+            "wheels": [wheel_x.shape[1]], "vehicles": [vehicles]}  # fmt: skip
 
 
 class CrossingView:
@@ -92,7 +92,7 @@ class CrossingView:
         fonts = FONTS[large]
         self.store = ColumnDataSource({"t": [], "cursor": [], "clock": []})
         self.packed = ColumnDataSource({"deck": [], "wheel_x": [], "wheel_y": [], "arrow_top": [], "body_left": [],
-                                        "body_right": [], "wheels": [], "vehicles": [], "stations": []})  # fmt: skip
+                                        "body_right": [], "wheels": [], "vehicles": []})  # fmt: skip
         self.deck = ColumnDataSource({"x": [], "y": []})
         self.wheels = ColumnDataSource({"x": [], "y": [], "color": []})
         self.arrows = ColumnDataSource({"x0": [], "y0": [], "x1": [], "y1": []})
@@ -165,10 +165,8 @@ class CrossingView:
 
     def _show(self, k: int, store: dict, packed: dict) -> None:
         """Frame ``k`` into the drawing's sources, as DRAW_JS does: the page opens on it."""
-        stations, wheels, vehicles = packed["stations"][0], packed["wheels"][0], packed["vehicles"][0]
         pick = {name: packed[name][0].reshape(len(store["t"]), -1)[k] for name in
                 ("deck", "wheel_x", "wheel_y", "arrow_top", "body_left", "body_right")}  # fmt: skip
-        assert len(pick["deck"]) == stations and len(pick["wheel_x"]) == wheels and len(pick["body_left"]) == vehicles
         self.deck.data = {"x": self.deck.data["x"], "y": pick["deck"]}
         self.wheels.data = {**self.wheels.data, "x": pick["wheel_x"], "y": pick["wheel_y"]}
         self.arrows.data = {"x0": pick["wheel_x"], "y0": pick["arrow_top"], "x1": pick["wheel_x"],

@@ -182,6 +182,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
                                   task=tasks.deck, lane=lambda result: lane_for(result.case, result.method))
         self._pins = LatestSolve(self._pool, cache, self.dispatch, self._deliver_pin, lambda busy: None)
         self._pinned_result = None  # the case pinned beside the live one (A), drawn grey
+        self._pinned_drawn = None  # what the ghost and side A show: (the pinned result's id, the axes)
         self._pin_button = pn.widgets.Button(label="Pin this case", width=170, css_classes=["vbi-pin"],
                                              description="Keep this case's curves, grey, as A while you move on")
         self._pin_button.on_click(lambda event: self.pin())
@@ -218,7 +219,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         # whose notes open over the page (nothing moves when a message comes or goes).
         self._notes = pn.pane.HTML("", width=250, height=44, stylesheets=[NOTICE_CSS, NOTES_CSS],
                                    css_classes=["vbi-notes-badge"])  # fmt: skip
-        self._notes_parts = {"verdict": "", "status": "", "count": 0}
+        self._notes_verdict = ""  # the verdict's reasons and warnings, as the badge shows them
         self._busy = pn.pane.HTML("", sizing_mode="stretch_width", stylesheets=[NOTICE_CSS])
         self._vehicle_drawing = pn.pane.HTML("", sizing_mode="stretch_width")
         self._vehicle_text = pn.pane.HTML("", sizing_mode="stretch_width")
@@ -627,10 +628,14 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         query = {name: links.encode(getattr(self, name)) for name in URL_PARAMETERS}
         for study, names in self._linked_studies():
             query.update({f"{study.link_prefix}_{name}": links.encode(getattr(study, name)) for name in names})
-        shown = {"Parametric study": self._family_study, "Interaction map": self._map_study}.get(self.tab)
+        shown = self._shown_study()
         if shown is not None and shown.outcome is not None:
             query["study_run"] = "1"
         return query
+
+    def _shown_study(self):
+        """The linked study on the tab shown, if the tab is one."""
+        return {"Parametric study": self._family_study, "Interaction map": self._map_study}.get(self.tab)
 
     def _linked_studies(self):
         """The studies whose inputs links carry, and their names."""
@@ -653,7 +658,7 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
 
     def _rerun_linked_study(self, query: dict) -> None:
         """A link to a study that had been run: run it again, so the page shows its results."""
-        shown = {"Parametric study": self._family_study, "Interaction map": self._map_study}.get(self.tab)
+        shown = self._shown_study()
         if shown is not None and query.get("study_run") == "1":
             shown.run()
 
@@ -831,15 +836,24 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
         return f"A (grey): α {case.alpha:g}, γ {case.gamma:g}, κ {case.kappa:g}{damping}, h_s {case.bump:g}"
 
     def _draw_pinned(self):
+        """The ghost and A | B. The pinned side is redrawn only when the pin or the axes change (each redraw is
+        sent to the browser), the live side B with every result."""
         pinned = self._pinned_result
         self._unpin_button.disabled = self._compare_button.disabled = pinned is None
+        drawn = None if pinned is None else (id(pinned), self.x_axis, self.axle, self.units)
+        sides = (("B", self.result),)
+        if drawn != self._pinned_drawn:
+            self._pinned_drawn = drawn
+            if pinned is None:
+                self.plots.show_pinned(None, "")
+                return
+            self.plots.show_pinned(live.frame(pinned, self.x_axis, self.axle, self.units), self.pinned_label())
+            sides = (("A", pinned), *sides)
         if pinned is None:
-            self.plots.show_pinned(None, "")
             return
-        self.plots.show_pinned(live.frame(pinned, self.x_axis, self.axle, self.units), self.pinned_label())
-        if self.result is None:
-            return
-        for side, result in (("A", pinned), ("B", self.result)):
+        for side, result in sides:
+            if result is None:  # a link's pinned case, solved before the case on screen
+                continue
             self.compare_plots[side].update(live.frame(result, self.x_axis, self.axle, self.units))
             kind, line = verdict_line(result) if self.present else verdict(result)
             words = self.pinned_label() if side == "A" else "B: the case on screen"
@@ -905,19 +919,18 @@ class Explorer(Uploads, Layout, pn.viewable.Viewer):
     def status_pane(self) -> pn.pane.HTML:
         return self._status
 
-    def _show_notes(self, verdict_html: str | None = None, count: int | None = None) -> None:
-        """The projector's badge: the verdict's reasons and warnings and the status message, opened on click."""
-        parts = self._notes_parts
+    def _show_notes(self, verdict_html: str | None = None) -> None:
+        """The projector's badge: the verdict's reasons and warnings (``verdict_html``, kept for when only the
+        status changes) and the status message, opened on click."""
         if verdict_html is not None:
-            parts["verdict"] = verdict_html
-            parts["count"] = 1 + len(self.result.warnings) if self.result is not None else 1
-        parts["status"] = notice(self.status, "warning") if self.status else ""
-        count = parts["count"] + bool(self.status)
-        alarm = bool(self.status) or (self.result is not None and (bool(self.result.warnings)
-                                                                   or not self.result.guideline_agrees))
+            self._notes_verdict = verdict_html
+        warnings = self.result.warnings if self.result is not None else ()
+        count = 1 + len(warnings) + bool(self.status)  # the guideline's reasons, each warning, the message
+        alarm = bool(self.status) or bool(warnings) or (self.result is not None and not self.result.guideline_agrees)
+        status = notice(self.status, "warning") if self.status else ""
         html = (f'<details class="vbi-notes"><summary class="vbi-{"warning" if alarm else "info"}">'
                 f'{"⚠ " if alarm else ""}Why? {count} note{"s" * (count != 1)} ▾</summary>'
-                f'<div class="vbi-notes-body">{parts["status"]}{parts["verdict"]}</div></details>')  # fmt: skip
+                f'<div class="vbi-notes-body">{status}{self._notes_verdict}</div></details>')  # fmt: skip
         if html != self._notes.object:
             self._notes.object = html
 

@@ -41,9 +41,6 @@ Y_LABELS = {
 }  # fmt: skip
 
 
-UNITS = ("paper", "physical")  # y/y_st and P/P_static, as the paper; or mm, kN and m
-
-
 def frame(result, x_axis: str = "time", axle: int = 1, units: str = "paper") -> dict:
     """The arrays the plots draw, from a core Result; the loads are those of ``axle`` (1 is the leading one;
     0 for every axle). With ``units`` "physical", deflections in mm, loads in kN and positions in m."""
@@ -210,8 +207,8 @@ class CasePlots:
 
     def _deflection(self):
         source = self.sources["deflection"]
-        plot = _figure("Midspan deflection", "y / y_st (down)" if self.large else "deflection y / y_st (downward)",
-                       250 if self.large else 330, self.large,
+        plot = _figure("Midspan deflection", Y_LABELS["deflection"][False, self.large], 250 if self.large else 330,
+                       self.large,
                        y_range=DataRange1d(flipped=True, range_padding=0.05))  # fmt: skip
         initial = plot.line("x", "y_initial", source=source, color=COLORS["initial"], line_width=3)
         # Long dashes, thick: read as dashed from the back row, drawn over the initial loads, which it may equal.
@@ -228,8 +225,8 @@ class CasePlots:
         source = self.sources["error"]
         title = "Interaction error ε(t)" if self.large else \
             "Error of ignoring interaction ε(t) = (y − y_in) / y_st"  # fmt: skip
-        plot = _figure(title, "ε (% of y_st)" if self.large else "error ε (% of y_st)", 250 if self.large else 260,
-                       self.large, y_range=DataRange1d(range_padding=0.1))  # fmt: skip
+        plot = _figure(title, Y_LABELS["error"][False, self.large], 250 if self.large else 260, self.large,
+                       y_range=DataRange1d(range_padding=0.1))  # fmt: skip
         limit = 100 * THRESHOLD
         plot.add_layout(BoxAnnotation(bottom=-limit, top=limit, fill_color=COLORS["band"], fill_alpha=0.2,
                                       line_color=COLORS["band"], line_width=2, line_dash="dashed"))  # fmt: skip
@@ -239,8 +236,8 @@ class CasePlots:
 
     def _loads(self):
         source = self.sources["loads"]
-        plot = _figure("Wheel load", "P / P_static" if self.large else "wheel load P / static load",
-                       224 if self.large else 260, self.large, y_range=DataRange1d(range_padding=0.1))  # fmt: skip
+        plot = _figure("Wheel load", Y_LABELS["loads"][False, self.large], 224 if self.large else 260, self.large,
+                       y_range=DataRange1d(range_padding=0.1))  # fmt: skip
         plot.add_layout(Span(location=0, dimension="width", line_color="black", line_width=1))
         flights = plot.quad(left="left", right="right", bottom=0, top="top", source=self.sources["flights"],
                             fill_color="#ff7f0e", fill_alpha=0.18, line_alpha=0)  # fmt: skip

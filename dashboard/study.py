@@ -144,6 +144,29 @@ class _Study(pn.viewable.Viewer):
         )
 
 
+def _executor(engine: dict):
+    """The concurrent.futures Executor of a study's ``engine`` (:meth:`_Study._engine`): the Dask client's, or the
+    heavy lane."""
+    return engine["client"].get_executor(pure=False) if "client" in engine else engine["executor"]
+
+
+class _Ringed:
+    """A study plot's mark of the case on screen: a Bokeh source of its own, added to the drawn figure by a hook
+    (:meth:`ring`), so that moving it redraws one point and not the plot (a HoloViews update re-lays it out)."""
+
+    def __init__(self, size: int, fill: str, line: str):
+        self.source = ColumnDataSource({"x": [], "y": []})
+        self._style = {"size": size, "fill_color": fill, "line_color": line, "line_width": 3}
+
+    def mark(self, x: float, y: float) -> None:
+        point = {"x": [float(x)], "y": [float(y)]}
+        if point != dict(self.source.data):
+            self.source.data = point
+
+    def ring(self, plot, element) -> None:
+        plot.state.scatter("x", "y", source=self.source, **self._style)
+
+
 def _where_html(note: str) -> str:
     return f'<p class="vbi-hint vbi-where">{escape(note)}</p>' if note else ""
 
@@ -167,13 +190,11 @@ class FamilyStudy(_Study):
 
     def __init__(self, explorer, **params):
         super().__init__(explorer, **params)
-        self._marked = ColumnDataSource({"x": [], "y": []})  # the case on screen, as a point on the curves
+        self._marked = _Ringed(16, "white", "black")  # the case on screen, as a point on the curves
 
     def mark(self, result) -> None:
         """Show ``result``'s case on the curves: at its value of the horizontal axis and its σ_ε (or max|ε|)."""
-        point = {"x": [float(getattr(result.case, self.x))], "y": [100 * float(getattr(result, self.measure))]}
-        if point != dict(self._marked.data):
-            self._marked.data = point
+        self._marked.mark(getattr(result.case, self.x), 100 * getattr(result, self.measure))
 
     def _values(self):
         if self.x == self.family:
@@ -194,13 +215,8 @@ class FamilyStudy(_Study):
         tap.add_subscriber(lambda x=None, y=None: self.load(x, y))
         if self._explorer.result is not None:
             self.mark(self._explorer.result)
-        element = plots.for_the_page(element, self._explorer.present).opts(hv.opts.Overlay(hooks=[self._ring]))
+        element = plots.for_the_page(element, self._explorer.present).opts(hv.opts.Overlay(hooks=[self._marked.ring]))
         return pn.pane.HoloViews(element, sizing_mode="stretch_width")
-
-    def _ring(self, plot, element) -> None:
-        """The case on screen, ringed: a source of its own on the drawn figure (moving it redraws one point)."""
-        plot.state.scatter("x", "y", source=self._marked, size=16, fill_color="white", line_color="black",
-                           line_width=3)  # fmt: skip
 
     def load(self, x: float | None, y: float | None) -> None:
         """Load the case nearest to a clicked point (x, y in the plot's units) into the main view."""
@@ -231,23 +247,14 @@ class MapStudy(_Study):
 
     def __init__(self, explorer, **params):
         super().__init__(explorer, **params)
-        # The case on screen, ringed on the map: a Bokeh source of its own, added to the drawn figure by a hook,
-        # so that moving it redraws one point, not the map (a HoloViews update re-lays the plot out).
-        self._marked = ColumnDataSource({"x": [], "y": []})
+        self._marked = _Ringed(18, "black", "white")  # the case on screen, ringed on the map
 
     def mark(self, result) -> None:
         """Ring ``result``'s case on the map, at its values of the two axes."""
         data = self.outcome
         if data is None or result.case is None:
             return
-        point = {"x": [float(getattr(result.case, data["x_name"]))], "y": [float(getattr(result.case, data["y_name"]))]}
-        if point != dict(self._marked.data):
-            self._marked.data = point
-
-    def _ring(self, plot, element) -> None:
-        """The case on screen, ringed (as :meth:`FamilyStudy._ring`)."""
-        plot.state.scatter("x", "y", source=self._marked, size=18, fill_color="black", line_color="white",
-                           line_width=3)  # fmt: skip
+        self._marked.mark(getattr(result.case, data["x_name"]), getattr(result.case, data["y_name"]))
 
     def _values(self):
         if self.x == self.y:
@@ -270,7 +277,7 @@ class MapStudy(_Study):
         if self._explorer.result is not None:
             self.mark(self._explorer.result)
         element = plots.for_the_page(element, self._explorer.present, legend=False).opts(
-            hv.opts.Overlay(hooks=[self._ring]))
+            hv.opts.Overlay(hooks=[self._marked.ring]))
         return pn.Column(pn.pane.HoloViews(element, sizing_mode="stretch_width"),
                          pn.pane.Markdown(plots.MAP_KEY, styles={"font-size": "0.9em"}), sizing_mode="stretch_width")
 
@@ -357,7 +364,7 @@ class PlatoonStudy(_Study):
     def _solve(self, values, base, progress, cancelled, engine):
         from core.traffic import platoon_study
 
-        executor = engine["client"].get_executor(pure=False) if "client" in engine else engine["executor"]
+        executor = _executor(engine)
         self._labels = (self._effect(), float(base.crossing().speed), float(base.crossing().bridge.frequencies[0]),
                         float(base.crossing().vehicle.wheelbase))  # fmt: skip
         return platoon_study(base, self.count, values["gap_m"], effects=[self._effect()], progress=progress,
@@ -429,7 +436,7 @@ class DriveByStudy(_Study):
     def _solve(self, values, base, progress, cancelled, engine):
         from core.driveby import drive_by, search_band
 
-        executor = engine["client"].get_executor(pure=False) if "client" in engine else engine["executor"]
+        executor = _executor(engine)
         self._band = search_band(base)
         return drive_by(base, values["stiffness_loss"], *self._zone(base), self.read_from or None, progress=progress,
                         cancelled=cancelled, executor=executor)  # fmt: skip

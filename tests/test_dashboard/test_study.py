@@ -26,7 +26,7 @@ def test_a_family_study_runs_with_the_main_views_fixed_values(studies):
     element = family.plot().object  # the curves; the case on screen is a point of its own source
     curves = [e for e in element if isinstance(e, hv.Curve)]
     assert [c.label for c in curves] == ["speed parameter α = 0.05", "speed parameter α = 0.2"]
-    marked = family._marked.data
+    marked = family._marked.source.data
     np.testing.assert_allclose([marked["x"][0], marked["y"][0]], [app.gamma, 100 * app.result.std_error])
     expected = simulate(Case(kappa=0.2, alpha=0.2, gamma=1.0)).std_error
     np.testing.assert_allclose(curves[1].dimension_values(1)[2], 100 * expected, atol=1e-4)
@@ -73,7 +73,7 @@ def test_the_interaction_map_draws_the_threshold_and_the_guideline(studies):
     view = interaction.plot()
     layers = list(view[0].object)
     assert isinstance(layers[0], hv.QuadMesh) and len(layers) == 3  # σ_ε, its 5 % contour, the guideline
-    assert dict(interaction._marked.data) == {"x": [app.alpha], "y": [app.gamma]}  # the case on screen, ringed
+    assert dict(interaction._marked.source.data) == {"x": [app.alpha], "y": [app.gamma]}  # the case on screen, ringed
     assert layers[0].opts["nonselection_alpha"] == 1.0  # a click loads a case and does not fade the map
     assert "click a cell to load that case" in view[1].object
     interaction.load(0.2, 1.5)
