@@ -150,3 +150,14 @@ def test_the_interaction_map_keeps_its_colours_after_a_click(served_app, watched
     assert alpha == 1 and selected == 1  # one cell picked; the others keep their colour
     page.wait_for_function(f"() => JSON.stringify(({RING_JS})()) === '[0.15,1.5]'", timeout=20_000)  # ringed there
     assert page.console_errors == []
+
+
+def test_a_served_link_with_a_bad_pin_tab_or_key_draws_the_page_and_names_them(served_app, watched_page):
+    page = watched_page
+    open_app(page, served_app + "?pinned=0.2,1,99,0.05,0.02,0&tab=Nowhere&bogus=%3Cb%3E&map_x=volume",
+             showing=Case())  # fmt: skip
+    notice = page.locator(".vbi-warning").first
+    expect(notice).to_contain_text("kappa = 99 is out of range", timeout=20_000)
+    for named in ("tab = Nowhere (not one of the tabs)", "bogus = <b> (not an input)", "map_x = volume"):
+        expect(notice).to_contain_text(named)
+    assert page.evaluate(PINNED_JS) == 0 and page.console_errors == []
