@@ -288,8 +288,13 @@ class ModalBridge:
         ``positions`` and ``loads`` have shape (wheels, k); the result has shape (k,).
         """
         at_point = self.shape(np.array([point]))[:, 0] / (self.modal_masses * self.frequencies**2)
-        shapes = self.shape(positions)  # (modes, wheels, k)
-        return np.einsum("n,nwk,wk->k", at_point, shapes, loads)
+        positions = np.asarray(positions, dtype=float)
+        if positions.size <= 1 << 16:
+            return np.einsum("n,nwk,wk->k", at_point, self.shape(positions), loads)  # shapes (modes, wheels, k)
+        total = np.zeros(positions.shape[1:])
+        for wheel in range(len(positions)):  # a wheel at a time: a long event's shapes would be large
+            total += (at_point @ self.shape(positions[wheel])) * loads[wheel]
+        return total
 
     def modal_filter(self, dt: float, n: int) -> FilterBank:
         """Filter from modal forces g_n (N/kg) to [q_n; q̇_n], i.e. to 2·modes outputs."""

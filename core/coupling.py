@@ -163,7 +163,7 @@ def solve_gmres(grid: Grid, tol: float, max_iterations: int, initial=None, march
         windows[:] = 0  # a short crossing costs less whole
     road = grid.road_loads
     uncoupled = (grid.initial_loads, *(np.ascontiguousarray(part) for part in (under, under_rate, at_point)))
-    bridge = (grid.shapes, grid.shape_rates, grid.point_shape, *grid.bridge_recursion)
+    bridge = (grid.shapes, grid.shape_rates, grid.band_start, grid.point_shape, *grid.bridge_recursion)
     vehicle = (road.recursion, road.filtered_left, road.filtered_right, road.feeds)
     control = (float(tol), int(max_iterations), max(1, min(KRYLOV_VECTORS, int(max_iterations))), _STALL,
                WINDOW_TOLERANCE * float(tol))  # fmt: skip

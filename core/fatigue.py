@@ -66,11 +66,13 @@ class RainflowCounter:
 
     Only the residue (the turning points no cycle has closed yet) is kept; each cycle that closes goes to a bin
     of ranges RESOLUTION wide in the logarithm, which keeps its count and the exact sums of its ranges cubed and
-    to the fifth (EN 1993-1-9's slopes). Bins never straddle a range in ``splits`` (a detail's cut-off and
-    constant-amplitude limit, in the history's unit), so Miner's sum over them is exact. At the end the residue
-    is counted against itself, which closes the loop as :func:`cycles` does (tested against it). The four-point
-    method runs compiled (:func:`vbi.kernels.rainflow.four_point`); closed ranges wait in a buffer of at most
-    PENDING before they are binned.
+    to the fifth (EN 1993-1-9's slopes). The bins are two arrays, their keys in order and their sums (32 bytes a
+    bin, where a dict of rows took ten times that: a day's free vibration fills thousands of bins of tiny ranges).
+    Bins never straddle a range in ``splits`` (a detail's cut-off and constant-amplitude limit, in the history's
+    unit), so Miner's sum over them is exact. At the end the residue is counted against itself, which closes the
+    loop as :func:`cycles` does (tested against it). The four-point method runs compiled
+    (:func:`vbi.kernels.rainflow.four_point`); closed ranges wait in a buffer of at most PENDING (or 1024 arrays)
+    before they are binned.
     """
 
     POWERS = (0, 3, 5)
@@ -79,7 +81,7 @@ class RainflowCounter:
     def __init__(self, splits=()):
         self.splits = np.sort(np.asarray(splits, dtype=float))
         self._stack = np.zeros(0)
-        self._bins: dict = {}
+        self._bins = (np.zeros(0, dtype=np.int64), np.zeros((0, len(self.POWERS))))  # keys in order, their sums
         self._pending: list = []
         self._waiting = 0
 
@@ -93,8 +95,7 @@ class RainflowCounter:
         if not np.array_equal(later.splits, self.splits):
             raise ValueError("the counters' bins are split differently")
         later._flush()
-        for key, row in later._bins.items():
-            self._bins[key] = self._bins[key] + row if key in self._bins else row
+        self._bins = _merged(self._bins, later._bins)
         self.add(later._stack)
 
     def __getstate__(self):
@@ -105,44 +106,52 @@ class RainflowCounter:
         if len(ranges):
             self._pending.append(ranges)
             self._waiting += len(ranges)
-            if self._waiting >= self.PENDING:
+            if self._waiting >= self.PENDING or len(self._pending) >= 1024:  # many ranges, or many small arrays
                 self._flush()
 
     def _flush(self) -> None:
         if self._pending:
-            self._into(self._bins, np.concatenate(self._pending))
+            self._bins = _merged(self._bins, self._binned(np.concatenate(self._pending)))
             self._pending, self._waiting = [], 0
 
-    def _into(self, bins: dict, ranges) -> None:
+    def _binned(self, ranges) -> tuple[np.ndarray, np.ndarray]:
+        """``ranges`` binned: the bins' keys in order and their sums."""
         ranges = np.asarray(ranges, dtype=float)
-        if not len(ranges):
-            return
         region = np.searchsorted(self.splits, ranges, side="right")
         keys = np.floor(np.log(ranges) / RESOLUTION).astype(np.int64) * 8 + region
         unique, where = np.unique(keys, return_inverse=True)
-        sums = np.column_stack([np.bincount(where, ranges**power, len(unique)) for power in self.POWERS])
-        for key, row in zip(unique.tolist(), sums, strict=True):
-            bins[key] = bins[key] + row if key in bins else row
+        return unique, np.column_stack([np.bincount(where, ranges**power, len(unique)) for power in self.POWERS])
 
-    def _closed(self) -> dict:
+    def _closed(self) -> tuple[np.ndarray, np.ndarray]:
         self._flush()
-        bins = dict(self._bins)
-        self._into(bins, four_point(np.concatenate([self._stack, self._stack]), np.zeros(0))[0])
-        return bins
+        return _merged(self._bins, self._binned(four_point(np.concatenate([self._stack, self._stack]),
+                                                           np.zeros(0))[0]))  # fmt: skip
 
     def region_sums(self) -> np.ndarray:
         """Per region between the splits (below the first, …, above the last): the count and the sums of the
         ranges cubed and to the fifth, of the loop's cycles; shape (len(splits) + 1, 3)."""
         out = np.zeros((len(self.splits) + 1, len(self.POWERS)))
-        for key, row in self._closed().items():
-            out[key % 8] += row
+        keys, sums = self._closed()
+        for region in range(len(out)):
+            out[region] = sums[keys % 8 == region].sum(axis=0)
         return out
 
     def table(self) -> np.ndarray:
         """The loop's cycles, a row a bin: (its damage-equivalent range (Σ n Δ³ / n)^(1/3), count), largest first."""
-        sums = np.array(list(self._closed().values())).reshape(-1, len(self.POWERS))
+        sums = self._closed()[1]
         table = np.column_stack([(sums[:, 1] / sums[:, 0]) ** (1 / 3), sums[:, 0]])
         return table[np.argsort(-table[:, 0])]
+
+
+def _merged(bins, more) -> tuple[np.ndarray, np.ndarray]:
+    """Two sets of bins (keys in order, sums) as one: the sums of a key in both added."""
+    if not len(more[0]):
+        return bins
+    keys = np.union1d(bins[0], more[0])
+    sums = np.zeros((len(keys), bins[1].shape[1]))
+    sums[np.searchsorted(keys, bins[0])] = bins[1]
+    sums[np.searchsorted(keys, more[0])] += more[1]
+    return keys, sums
 
 
 def equivalent_range(table: np.ndarray, slope: float) -> float:

@@ -21,8 +21,9 @@ from .vehicle import RoadLoads
 
 
 def _point_shape(crossing) -> np.ndarray:
-    """φ_n at the crossing's response point; kept with the static sweep for alike bridges."""
-    if getattr(crossing.bridge.shape, "key", None) is None:
+    """φ_n at the crossing's response point; kept with a vehicle's static sweep for alike bridges (traffic's
+    y_st is not swept: its sweep would only be kept)."""
+    if getattr(crossing.bridge.shape, "key", None) is None or crossing.traffic is not None:
         return crossing.bridge.shape(np.array([crossing.response_point]))[:, 0]
     return static_sweep(crossing.bridge, crossing.vehicle.axle_offsets, crossing.response_point)[1]
 
@@ -47,6 +48,59 @@ def _per_case(functions, x: np.ndarray) -> np.ndarray:
             values = np.empty((len(functions), *part.shape[1:]))
         values[members] = part[inverse]
     return values
+
+
+def _under_wheels(shapes, shape_rates, start, q, q_rate) -> tuple[np.ndarray, np.ndarray]:
+    """Σ_m φ_m q_m under each wheel and its rate (W, n), from one case's banded shapes (M, W, width) and their
+    rates, the bands starting at ``start`` (W,), and modal coordinates and rates (M, n)."""
+    wheels, width, n = shapes.shape[1], shapes.shape[2], q.shape[1]
+    under, under_rate = np.zeros((wheels, n)), np.zeros((wheels, n))
+    for w, first in enumerate(start):
+        band = slice(first, min(first + width, n))
+        phi, rate = shapes[:, w, : band.stop - first], shape_rates[:, w, : band.stop - first]
+        under[w, band] = np.einsum("mk,mk->k", phi, q[:, band])
+        under_rate[w, band] = np.einsum("mk,mk->k", rate, q[:, band]) + np.einsum("mk,mk->k", phi, q_rate[:, band])
+    return under, under_rate
+
+
+BANDED = 1 << 16  # wheel-samples beyond which each wheel's shapes are kept over its own band of samples only
+
+
+def _banded_shapes(crossings, positions: np.ndarray, rates: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The mode shapes under the wheels and their rates of change, each wheel's over its *band*: the samples
+    from the first at which any of its shapes or rates is not zero to the last (B, M, W, width), and where each
+    band starts (B, W). Off its band a wheel is off the bridge and its shapes are zero. A small grid is its own
+    band (every band starts at 0 and is n wide); a long one (a stream's event: many wheels over many samples,
+    each on the deck for a few of them) is worked out a few wheels at a time and holds only the bands."""
+    shapes, slopes = [c.wheel_shapes[0] for c in crossings], [c.wheel_shapes[1] for c in crossings]
+    cases, wheels, n = positions.shape
+    if wheels * n <= BANDED:
+        rate = _per_case(slopes, positions)
+        rate *= rates[:, None]
+        return _per_case(shapes, positions), rate, np.zeros((cases, wheels), dtype=np.int64)
+    per, parts = max(1, BANDED // 4 // (cases * n)), []  # a few wheels at a time: their temporaries stay small
+    start = np.zeros((cases, wheels), dtype=np.int64)
+    for low in range(0, wheels, per):
+        part = slice(low, low + per)
+        value, rate = _per_case(shapes, positions[:, part]), _per_case(slopes, positions[:, part])
+        rate *= rates[:, None, part] if rates.shape[1] > 1 else rates[:, None]  # (B, 1, 1) at constant speeds
+        moving = np.any(value != 0, axis=1) | np.any(rate != 0, axis=1)  # (B, w, n)
+        first = np.where(moving.any(axis=2), np.argmax(moving, axis=2), 0)
+        last = np.where(moving.any(axis=2), n - np.argmax(moving[..., ::-1], axis=2), 0)  # one past the last
+        width = int(np.max(last - first))
+        take = first[..., None] + np.arange(width)
+        beyond = (take >= last[..., None])[:, None]  # (B, 1, w, width): past a band narrower than the widest
+        take = np.minimum(take, n - 1)[:, None]
+        value, rate = np.take_along_axis(value, take, axis=3), np.take_along_axis(rate, take, axis=3)
+        value[np.broadcast_to(beyond, value.shape)], rate[np.broadcast_to(beyond, rate.shape)] = 0.0, 0.0
+        parts.append((part, value, rate))
+        start[:, part] = first
+    width = max(part[1].shape[3] for part in parts)
+    modes = parts[0][1].shape[1]
+    under, under_rate = np.zeros((cases, modes, wheels, width)), np.zeros((cases, modes, wheels, width))
+    for part, value, rate in parts:
+        under[:, :, part, : value.shape[3]], under_rate[:, :, part, : rate.shape[3]] = value, rate
+    return under, under_rate, start
 
 
 def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -102,8 +156,8 @@ class Grid:
         self.dt = t[:, 1] - t[:, 0]
         bridges = [c.bridge for c in self.crossings]
         self.positions, rates = motion([c.trajectory for c in self.crossings], t)  # (B, W, n)
-        self.shapes = _per_case([c.wheel_shapes[0] for c in self.crossings], self.positions)  # (B, M, W, n)
-        self.shape_rates = rates[:, None] * _per_case([c.wheel_shapes[1] for c in self.crossings], self.positions)
+        # each wheel's mode shapes and their rates over its band of samples (B, M, W, width), from band_start
+        self.shapes, self.shape_rates, self.band_start = _banded_shapes(self.crossings, self.positions, rates)
         points = {(id(c.bridge), c.response_point): c for c in self.crossings}
         at = {key: _point_shape(c) for key, c in points.items()}
         self.point_shape = stack([at[id(c.bridge), c.response_point] for c in self.crossings])
@@ -136,10 +190,8 @@ class Grid:
             on = _vibrating(bridge.frequencies, start, start_rate)
             q[b, on], q_rate[b, on] = modal_free(bridge.frequencies[on], bridge.damping[on], start[on],
                                                  start_rate[on], self.t[b])  # fmt: skip
-            shapes = self.shapes[b, on]
-            under[b] = np.einsum("mwn,mn->wn", shapes, q[b, on])
-            under_rate[b] = (np.einsum("mwn,mn->wn", self.shape_rates[b, on], q[b, on])
-                             + np.einsum("mwn,mn->wn", shapes, q_rate[b, on]))  # fmt: skip
+            band = (self.shapes[b, on], self.shape_rates[b, on], self.band_start[b])
+            under[b], under_rate[b] = _under_wheels(*band, q[b, on], q_rate[b, on])
         self.elevation = self.elevation - under
         self.elevation_rate = self.elevation_rate - under_rate
         self.free_states = (q, q_rate)
@@ -176,7 +228,7 @@ class Grid:
         taken = object.__new__(Grid)
         taken.__dict__.update(self.__dict__)
         taken.crossings = tuple(self.crossings[i] for i in members)
-        for name in ("t", "dt", "positions", "shapes", "shape_rates", "point_shape", "modal_masses",
+        for name in ("t", "dt", "positions", "shapes", "shape_rates", "band_start", "point_shape", "modal_masses",
                      "elevation", "elevation_rate", "initial_loads"):  # fmt: skip
             setattr(taken, name, getattr(self, name)[members])
         if self.impulse_states is not None:
@@ -290,7 +342,7 @@ class Grid:
     def modal_states(self, loads: np.ndarray, impulses: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Modal forces g_n (N/kg), coordinates q_n and their rates (each (B, modes, n)) under ``loads``;
         with ``impulses``, the vehicle's loads: the steps' impulses too, which the sampled loads leave out."""
-        g, q, q_rate = filters.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes,
+        g, q, q_rate = filters.modal_states(np.ascontiguousarray(loads, dtype=float), self.shapes, self.band_start,
                                              *self.bridge_recursion)  # fmt: skip
         if impulses and self.impulse_states is not None:
             q, q_rate = q + self.impulse_states[0], q_rate + self.impulse_states[1]
@@ -307,7 +359,7 @@ class Grid:
         Returns arrays of shape (B, W, n), (B, W, n) and (B, n), in m and m/s.
         """
         under, rate, point = filters.bridge_responses(np.ascontiguousarray(loads, dtype=float), self.shapes,
-                                                       self.shape_rates, self.point_shape,
+                                                       self.shape_rates, self.band_start, self.point_shape,
                                                        *self.bridge_recursion)  # fmt: skip
         if self.impulse_states is None:
             return under, rate, point
@@ -316,9 +368,25 @@ class Grid:
 
     def wheel_response(self, q: np.ndarray, q_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`bridge_response` from the modal coordinates and their rates (B, modes, n)."""
-        under = np.einsum("bmwk,bmk->bwk", self.shapes, q)
-        under_rate = np.einsum("bmwk,bmk->bwk", self.shape_rates, q) + np.einsum("bmwk,bmk->bwk", self.shapes, q_rate)
+        if self.shapes.shape[3] == self.t.shape[1] and not self.band_start.any():  # every band the whole grid
+            under = np.einsum("bmwk,bmk->bwk", self.shapes, q)
+            under_rate = (np.einsum("bmwk,bmk->bwk", self.shape_rates, q)
+                          + np.einsum("bmwk,bmk->bwk", self.shapes, q_rate))  # fmt: skip
+        else:
+            under, under_rate = np.zeros(self.positions.shape), np.zeros(self.positions.shape)
+            for b in range(len(self)):
+                under[b], under_rate[b] = _under_wheels(self.shapes[b], self.shape_rates[b], self.band_start[b], q[b],
+                                                        q_rate[b])  # fmt: skip
         return under, under_rate, self.at_point(q)
+
+    def dense_shapes(self, case: int) -> np.ndarray:
+        """Case ``case``'s mode shapes under the wheels at every sample (M, W, n), its bands laid out."""
+        modes, wheels, width = self.shapes.shape[1:]
+        dense = np.zeros((modes, wheels, self.t.shape[1]))
+        for w, first in enumerate(self.band_start[case]):
+            part = dense[:, w, first : first + width]
+            part[:] = self.shapes[case, :, w, : part.shape[1]]
+        return dense
 
     def loads_on(self, deflection: np.ndarray, deflection_rate: np.ndarray) -> np.ndarray:
         """Wheel loads (N) when the surface under each tyre is lowered by ``deflection`` (m).

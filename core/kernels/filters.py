@@ -12,7 +12,7 @@ against the FFT convolution). Its state u_k is all a filter carries from the pas
 anywhere: the march solves a crossing a window at a time, each window entering with the states the one
 before left.
 
-A bridge's model is the tuple (shapes, shape_rates, point_shape, bridge, scales), a vehicle's
+A bridge's model is the tuple (shapes, shape_rates, start, point_shape, bridge, scales), a vehicle's
 (vehicle, left, right, feed); the kernels take them whole.
 """
 
@@ -93,14 +93,17 @@ def _vehicle_departure(deflection, rate, model, lo, hi, states, mark, marked, wo
 
 
 @njit(cache=True, nogil=True)
-def _modal_force(loads, shapes, inverse_mass, m, lo, hi, force):
-    """g_m = Σ_l φ_m(x_l) P_l / M_m over samples [lo, hi)."""
-    wheels = loads.shape[0]
+def _modal_force(loads, shapes, start, inverse_mass, m, lo, hi, force):
+    """g_m = Σ_l φ_m(x_l) P_l / M_m over samples [lo, hi), each wheel's shapes over its band from ``start``
+    (:attr:`vbi.grid.Grid.band_start`; off it they are zero)."""
+    wheels, width = loads.shape[0], shapes.shape[2]
+    force[lo:hi] = 0.0
+    for w in range(wheels):
+        first = start[w]
+        for k in range(max(lo, first), min(hi, first + width)):
+            force[k] += shapes[m, w, k - first] * loads[w, k]
     for k in range(lo, hi):
-        total = 0.0
-        for w in range(wheels):
-            total += shapes[m, w, k] * loads[w, k]
-        force[k] = total * inverse_mass
+        force[k] *= inverse_mass
 
 
 @njit(cache=True, nogil=True)
@@ -162,27 +165,29 @@ def _bridge_response(loads, model, lo, hi, states, mark, marked, work, out):
     """Deflection under the wheels, its rate and at the response point over samples [lo, hi) (see
     :meth:`vbi.grid.Grid.bridge_response`) for wheel ``loads`` (W, n), the modes entering with
     ``states`` and leaving theirs at ``mark`` in ``marked``, into ``out`` = (under, under_rate, point).
-    ``model`` is the bridge's (shapes, shape_rates, point_shape, bridge, scales): ``bridge`` holds the
-    modes' λ, e^{λΔt}, head and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes); ``work``
-    (3, n) takes a mode's force, q and q̇."""
-    shapes, shape_rates, point_shape, bridge, scales = model
+    ``model`` is the bridge's (shapes, shape_rates, start, point_shape, bridge, scales): the shapes over each
+    wheel's band from ``start`` (:attr:`vbi.grid.Grid.band_start`), ``bridge`` the modes' λ, e^{λΔt}, head
+    and body weights (4, modes); ``scales`` 1/M_n and 1/ω_d (2, modes); ``work`` (3, n) takes a mode's
+    force, q and q̇."""
+    shapes, shape_rates, start, point_shape, bridge, scales = model
     under, under_rate, point = out
-    modes, wheels, _ = shapes.shape
+    modes, wheels, width = shapes.shape
     force, q, q_rate = work[0], work[1], work[2]
     under[:, lo:hi] = 0.0
     under_rate[:, lo:hi] = 0.0
     point[lo:hi] = 0.0
     for m in range(modes):
-        _modal_force(loads, shapes, scales[0, m], m, max(lo - 1, 0), hi, force)
+        _modal_force(loads, shapes, start, scales[0, m], m, max(lo - 1, 0), hi, force)
         marked[m] = _modal_recursion(force, lo, hi, bridge[:, m], scales[1, m], states[m], q, q_rate, mark)
         at = point_shape[m]
         for k in range(lo, hi):
             point[k] += at * q[k]
-        for w in range(wheels):
-            for k in range(lo, hi):
-                phi = shapes[m, w, k]
+        for w in range(wheels):  # off its band a wheel's shapes are zero: nothing to add
+            first = start[w]
+            for k in range(max(lo, first), min(hi, first + width)):
+                phi = shapes[m, w, k - first]
                 under[w, k] += phi * q[k]
-                under_rate[w, k] += shape_rates[m, w, k] * q[k] + phi * q_rate[k]
+                under_rate[w, k] += shape_rates[m, w, k - first] * q[k] + phi * q_rate[k]
 
 
 @interruptible
@@ -202,27 +207,28 @@ def vehicle_departures(deflection, rate, vehicle, left, right, feed):
 
 @interruptible
 @njit(cache=True, nogil=True)
-def modal_states(loads, shapes, bridge, scales):
-    """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n)."""
-    cases, modes, wheels, n = shapes.shape
+def modal_states(loads, shapes, start, bridge, scales):
+    """Modal forces g_n (N/kg), coordinates q_n and rates (each (B, modes, n)) under wheel ``loads`` (B, W, n),
+    the shapes (B, modes, W, width) over each wheel's band from ``start`` (B, W)."""
+    cases, modes, n = shapes.shape[0], shapes.shape[1], loads.shape[2]
     forces, q, q_rate = np.empty((cases, modes, n)), np.empty((cases, modes, n)), np.empty((cases, modes, n))
     for c in range(cases):
         for m in range(modes):
-            _modal_force(loads[c], shapes[c], scales[c, 0, m], m, 0, n, forces[c, m])
+            _modal_force(loads[c], shapes[c], start[c], scales[c, 0, m], m, 0, n, forces[c, m])
             _modal_recursion(forces[c, m], 0, n, bridge[c, :, m], scales[c, 1, m], 0j, q[c, m], q_rate[c, m], n)
     return forces, q, q_rate
 
 
 @interruptible
 @njit(cache=True, nogil=True)
-def bridge_responses(loads, shapes, shape_rates, point_shape, bridge, scales):
+def bridge_responses(loads, shapes, shape_rates, start, point_shape, bridge, scales):
     """:func:`_bridge_response` of each case of a batch, over the whole crossing: (B, W, n), (B, W, n) and (B, n)."""
-    cases, modes, wheels, n = shapes.shape
+    cases, modes, wheels, n = shapes.shape[0], shapes.shape[1], loads.shape[1], loads.shape[2]
     under, under_rate, point = np.empty((cases, wheels, n)), np.empty((cases, wheels, n)), np.empty((cases, n))
     work = np.empty((3, n))
     states, marked = np.zeros(modes, dtype=np.complex128), np.empty(modes, dtype=np.complex128)
     for c in range(cases):
-        model = (shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c])
+        model = (shapes[c], shape_rates[c], start[c], point_shape[c], bridge[c], scales[c])
         _bridge_response(loads[c], model, 0, n, states, n, marked, work, (under[c], under_rate[c], point[c]))
     return under, under_rate, point
 

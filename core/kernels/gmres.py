@@ -205,7 +205,7 @@ def solve_gmres(uncoupled, weights, bridge_model, vehicle_model, control, window
     whether the iteration stalled (B,): a cycle of ``restart`` passes ended above ``stall`` times its
     start, and the windows marched and the passes over them (B, 2)."""
     initial_loads, under0, rate0, point0 = uncoupled
-    shapes, shape_rates, point_shape, bridge, scales = bridge_model
+    shapes, shape_rates, start, point_shape, bridge, scales = bridge_model
     vehicle, left, right, feed = vehicle_model
     tol, max_iterations, restart, stall, window_tol = control
     cases, wheels, n = under0.shape
@@ -240,7 +240,7 @@ def solve_gmres(uncoupled, weights, bridge_model, vehicle_model, control, window
     relative, absolute = np.array([-1.0, -1.0]), np.empty(2)
     for c in range(cases):
         weight, window = weights[c], windows[c]
-        model = (weight, (shapes[c], shape_rates[c], point_shape[c], bridge[c], scales[c]),
+        model = (weight, (shapes[c], shape_rates[c], start[c], point_shape[c], bridge[c], scales[c]),
                  (vehicle[c], left[c], right[c], feed[c]))  # fmt: skip
         for w in range(wheels):
             for k in range(n):

@@ -151,4 +151,4 @@ def test_a_wheel_off_the_span_loads_nothing():
     vehicle = LumpedVehicle.sdof(50_000, 20, 0.1)
     grid = Crossing(bridge, vehicle, Smooth(), 20.0).grid()
     assert np.all(bridge.shape(np.array([-1.0, 40.5])) == 0)
-    assert grid.shapes[0, :, 0, -1] == pytest.approx(0.0, abs=1e-12)  # at x = L
+    assert grid.dense_shapes(0)[:, 0, -1] == pytest.approx(0.0, abs=1e-12)  # at x = L

@@ -28,7 +28,7 @@ def test_the_modal_recursion_equals_the_fft_convolution(frequency, damping, dt, 
     frequencies, dampings, step = np.array([[frequency]]), np.array([[damping]]), np.array([dt])
     states = modal_filter(frequencies, dampings, step, n)(forces[:, 0])
     bridge, scales = modal_recursion(frequencies, dampings, step, np.ones((1, 1)))
-    _, q, q_rate = modal_states(forces, np.ones((1, 1, 1, n)), bridge, scales)
+    _, q, q_rate = modal_states(forces, np.ones((1, 1, 1, n)), np.zeros((1, 1), dtype=np.int64), bridge, scales)
     scale = max(np.max(np.abs(states)), 1e-300)
     np.testing.assert_allclose(q[0, 0], states[0, 0], atol=1e-12 * scale)
     np.testing.assert_allclose(q_rate[0, 0], states[0, 1], atol=1e-12 * scale)

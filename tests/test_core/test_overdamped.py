@@ -11,7 +11,7 @@ from vbi.case import Case
 def _modal_reference(grid, loads, mode, frequency, ratio, modal_mass):
     """q_n by solve_ivp of q̈ + 2ζωq̇ + ω²q = Σ φ_n(x_l) P_l / M_n, the force interpolated linearly."""
     t = grid.t[0]
-    force = np.einsum("wk,wk->k", grid.shapes[0, mode], loads) / modal_mass
+    force = np.einsum("wk,wk->k", grid.dense_shapes(0)[mode], loads) / modal_mass
 
     def motion(time, state):
         g = np.interp(time, t, force)
