@@ -70,6 +70,17 @@ def _array_bytes(value) -> int:
     return 0
 
 
+def one_heap() -> None:
+    """Let every thread allocate from glibc's one main heap from now on (``mallopt(M_ARENA_MAX, 1)``): each thread
+    would otherwise get an arena of its own, which keeps what that thread's work freed, so that threads solving a
+    long stream (of events of every size) hold ever more memory; as fast with threads that spend their time in
+    compiled kernels. Process-wide, and a no-op off glibc."""
+    try:
+        ctypes.CDLL("libc.so.6").mallopt(-8, 1)  # M_ARENA_MAX
+    except (OSError, AttributeError):
+        pass
+
+
 def release_heap() -> None:
     """Hand the heap's free memory back to the system: glibc keeps what a solve's arrays freed, and a long run
     (a day of traffic, a served lecture) would otherwise hold its highest use for good. A no-op off glibc."""

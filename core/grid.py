@@ -4,6 +4,12 @@ A grid holds a batch of crossings of the same shapes on uniform time samples, wi
 read: the wheels' positions (from each crossing's :mod:`vbi.trajectory`), the mode shapes under them, the
 road under them, the initial wheel loads, the modes' recursion weights and the road's steps as impulses.
 Every array has the case axis first: a single crossing is a batch of one.
+
+The mode shapes under a wheel are zero while it is off the deck, and in a long run (a stream's event: many
+wheels over many samples) each wheel is on the deck for a few of them. So each wheel's shapes are kept over its
+*band*, the samples from its first on the deck to its last (:attr:`Grid.band_start`), and the compiled kernels
+read the bands and skip the zeros around them: the same sums, in the same order, in memory that grows with the
+wheels and not with the wheels times the run's samples.
 """
 
 from __future__ import annotations

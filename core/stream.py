@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import display
-from .batch import in_chunks, in_order
+from .batch import in_chunks, in_order, one_heap, release_heap
 from .bridge import FREE_DECAY, FREE_PERIODS, free_response, modal_free, mode_poles
 from .crossing import Crossing
 from .damage import N_C, DetailCategory, in_mpa
@@ -202,6 +202,8 @@ class StreamResult:
                 "per_event": list(self.events)}  # fmt: skip
 
 
+TRIM_EVERY = 256  # vehicles between the heap's hand-backs: glibc keeps what the events' arrays freed, fragmented
+CACHES = ("_base", "_weights", "_models")  # what a StreamRun rebuilds: its crossing, the sections' weights, models
 QUIET = 1e-6  # a gap over which every mode's free vibration decays below this share starts the next event at rest
 
 
@@ -256,7 +258,13 @@ class StreamRun:
                                *(f"daf_{label}" for label in self.asked)))  # fmt: skip
 
     def __getstate__(self):
-        return {key: value for key, value in self.__dict__.items() if key not in ("_base", "_weights", "_models")}
+        return {key: value for key, value in self.__dict__.items() if key not in CACHES}
+
+    def let_go(self) -> None:
+        """Drop the caches (built again if it goes on): a part solved and waiting to be counted on holds only
+        its rows, counters and state."""
+        for name in CACHES:
+            self.__dict__.pop(name, None)
 
     def _model(self, traffic: Traffic):
         """The event's vehicles as one model, the same object for the same vehicles at the same offsets, so that
@@ -319,6 +327,9 @@ class StreamRun:
             self.done.append({"first_vehicle": self.offset + group[0] + 1, "vehicles": len(group), "start_s": start,
                               "std_error": result.std_error, "converged": result.converged,
                               **{f"daf_{label}": result.effect(label).daf() for label in self.asked}})  # fmt: skip
+            first = self.offset + group[0]
+            if (first + len(group)) // TRIM_EVERY > first // TRIM_EVERY:  # every TRIM_EVERY vehicles of the stream
+                release_heap()
             if self.quiet[number]:  # the next event meets a bridge at rest; what is dropped is measured
                 self._drop(bridge, base.response_point, gap, result.static_deflection)
 
@@ -343,8 +354,11 @@ class StreamRun:
         if self.done:
             raise ValueError("a stream is split before it is solved")
         ends = self.part_ends()
+        self._crossing_and_weights()
+        shared = {name: self.__dict__.setdefault(name, {}) for name in CACHES}  # a copy leaves them out (pickles)
         for first, last in zip([0, *ends[:-1]], ends, strict=True):
             part = copy.copy(self)
+            part.__dict__.update(shared)  # the parts on threads share the crossing and the events' models
             low, high = self.groups[first][0], self.groups[last - 1][-1] + 1
             part.vehicles = self.vehicles[low:high]
             part.groups = [[k - low for k in group] for group in self.groups[first:last]]
@@ -394,6 +408,7 @@ def solved(run: StreamRun, executor=None, progress=None, cancelled=None, threads
     total = len(run.groups)
     check_integer("threads", threads, 1, 64)
     if executor is None and threads > 1 and len(run.part_ends()) > 1:
+        one_heap()  # the threads' own arenas would keep what their events freed: memory would grow with the stream
         with ThreadPoolExecutor(threads, thread_name_prefix="vbi-stream") as pool:  # a part stops when cancelled
             return _solved_apart(run, pool, functools.partial(_solved_part, cancelled=cancelled), progress, cancelled)
     if executor is None:
@@ -429,6 +444,7 @@ def _solved_part(part: StreamRun, cancelled: Callable[[], bool] | None = None) -
     """A part of a split stream, solved whole (or until ``cancelled()``): a task for a worker process or thread."""
     while not part.finished and not (cancelled is not None and cancelled()):
         part.advance()
+    part.let_go()
     return part
 
 

@@ -93,11 +93,27 @@ def _vehicle_departure(deflection, rate, model, lo, hi, states, mark, marked, wo
 
 
 @njit(cache=True, nogil=True)
+def _from_the_start(start):
+    """Whether every band starts at the grid's first sample."""
+    for first in start:
+        if first != 0:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
 def _modal_force(loads, shapes, start, inverse_mass, m, lo, hi, force):
     """g_m = Σ_l φ_m(x_l) P_l / M_m over samples [lo, hi), each wheel's shapes over its band from ``start``
     (:attr:`vbi.grid.Grid.band_start`; off it they are zero)."""
     wheels, width = loads.shape[0], shapes.shape[2]
-    force[lo:hi] = 0.0
+    if width == loads.shape[1] and _from_the_start(start):  # every band the whole grid: sample by sample
+        for k in range(lo, hi):
+            total = 0.0
+            for w in range(wheels):
+                total += shapes[m, w, k] * loads[w, k]
+            force[k] = total * inverse_mass
+        return
+    force[lo:hi] = 0.0  # wheel by wheel, each over its band: the same sums, in the same order
     for w in range(wheels):
         first = start[w]
         for k in range(max(lo, first), min(hi, first + width)):

@@ -372,6 +372,19 @@ def test_a_stream_split_at_its_quiet_gaps_and_solved_side_by_side_gives_the_numb
     assert all(a[0] < b[0] for a, b in zip(told, told[1:], strict=False))
 
 
+def test_the_parts_on_threads_share_one_crossing_and_a_solved_part_holds_no_cache():
+    """A copy of a run leaves its caches out (as a pickle does), so each part built its crossing and its events'
+    models again and held them while waiting to be counted on: the parts share them, and let go once solved."""
+    from vbi.stream import CACHES, StreamRun, _solved_part
+
+    run = StreamRun(vbi.Case(span=SPAN), flm4("local", 16, 60.0, seed=5), fatigue=["moment@20"])
+    first, second = list(run.parts())[:2]
+    assert all(getattr(first, name) is getattr(second, name) is getattr(run, name) for name in CACHES)
+    solved = _solved_part(first)
+    assert solved.finished and not any(name in vars(solved) for name in CACHES)
+    assert run._models  # the events' models stay with the run the others share
+
+
 def test_the_event_rows_give_back_each_value_as_given_in_numbers_not_dicts():
     import pickle
 
