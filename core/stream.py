@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import display
-from .batch import in_chunks, in_order, one_heap, release_heap
+from .batch import in_chunks, in_order, one_heap
 from .bridge import FREE_DECAY, FREE_PERIODS, free_response, modal_free, mode_poles
 from .crossing import Crossing
 from .damage import N_C, DetailCategory, in_mpa
@@ -202,7 +202,6 @@ class StreamResult:
                 "per_event": list(self.events)}  # fmt: skip
 
 
-TRIM_EVERY = 256  # vehicles between the heap's hand-backs: glibc keeps what the events' arrays freed, fragmented
 CACHES = ("_base", "_weights", "_models")  # what a StreamRun rebuilds: its crossing, the sections' weights, models
 QUIET = 1e-6  # a gap over which every mode's free vibration decays below this share starts the next event at rest
 
@@ -327,9 +326,6 @@ class StreamRun:
             self.done.append({"first_vehicle": self.offset + group[0] + 1, "vehicles": len(group), "start_s": start,
                               "std_error": result.std_error, "converged": result.converged,
                               **{f"daf_{label}": result.effect(label).daf() for label in self.asked}})  # fmt: skip
-            first = self.offset + group[0]
-            if (first + len(group)) // TRIM_EVERY > first // TRIM_EVERY:  # every TRIM_EVERY vehicles of the stream
-                release_heap()
             if self.quiet[number]:  # the next event meets a bridge at rest; what is dropped is measured
                 self._drop(bridge, base.response_point, gap, result.static_deflection)
 
