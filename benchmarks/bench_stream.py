@@ -20,18 +20,20 @@ import argparse
 import json
 import subprocess
 import sys
+from pathlib import Path
 
+HERE = Path(__file__).resolve().parent  # timing.py's folder, for the stream's own process
 STREAM = """
-import json, resource, time, timeit
+import json, resource, sys, time
+sys.path.insert(0, {here!r})
 import vbi
+from timing import fig4_seconds
 from vbi.damage import DetailCategory
 from vbi.dashboard.cluster import study_client
 from vbi.lorries import flm4
 from vbi.stream import run_stream
 case = vbi.Case(span=40.0, modes=20)
-for _ in range(20):
-    vbi.simulate()
-fig4 = min(timeit.repeat(vbi.simulate, number=100, repeat=5)) / 100  # the machine's speed, its noise left out
+fig4 = fig4_seconds()
 run_stream(case, flm4("long-distance", 3, 208.0), fatigue=["moment@20"])  # compiled and warm
 with study_client({workers}) as client:
     executor = None if client is None else client.get_executor(pure=False)
@@ -56,7 +58,7 @@ def main() -> None:
     args = parser.parse_args()
     for lorries in args.lorries:
         for workers, threads in ((None, 1), (None, args.workers), (args.workers, 1)):
-            code = STREAM.format(lorries=lorries, workers=workers, threads=threads)
+            code = STREAM.format(lorries=lorries, workers=workers, threads=threads, here=str(HERE))
             done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
             row = json.loads(done.stdout.strip().splitlines()[-1])
             per = 1000 * row["seconds"] / lorries

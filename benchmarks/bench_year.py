@@ -15,14 +15,18 @@ from __future__ import annotations
 import argparse
 import logging
 import resource
+import sys
 import time
-import timeit
+from pathlib import Path
 
 import vbi
 from vbi.damage import DetailCategory
 from vbi.dashboard.cluster import study_client
 from vbi.lorries import StreamSource
 from vbi.stream import run_days, run_stream
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import fig4_seconds  # noqa: E402
 
 INPUTS = {"fatigue": ["moment@10", "moment@20", "shear@0"], "section_modulus_m3": 0.05, "detail": DetailCategory(71)}
 
@@ -37,9 +41,7 @@ def main() -> None:
     logging.getLogger("distributed").setLevel(logging.ERROR)
     case = vbi.Case(span=40.0, modes=20)
     source = StreamSource("flm4", mix="long-distance", count=args.lorries, flow_per_hour=208.0)
-    for _ in range(20):
-        vbi.simulate()
-    fig4 = min(timeit.repeat(vbi.simulate, number=100, repeat=5)) / 100
+    fig4 = fig4_seconds()
     with study_client(args.workers) as client:
         executor = client.get_executor(pure=False)
         started = time.perf_counter()

@@ -2,6 +2,7 @@
 
 import statistics
 import time
+import timeit
 
 
 def median_seconds(function, repeats: int) -> float:
@@ -24,3 +25,13 @@ def loosest_tolerance(solve, error, target: float, floor: float) -> tuple[float,
     while error(solve(rtol)) > target and rtol > floor:
         rtol /= 2
     return rtol, error(solve(rtol))
+
+
+def fig4_seconds() -> float:
+    """The Fig. 4 case's solve time: the least of five runs of a hundred after twenty warm-ups, the machine's own
+    speed with its noise left out (so a ratio to it errs high)."""
+    import vbi
+
+    for _ in range(20):
+        vbi.simulate()
+    return min(timeit.repeat(vbi.simulate, number=100, repeat=5)) / 100
