@@ -71,12 +71,13 @@ class RainflowCounter:
     Bins never straddle a range in ``splits`` (a detail's cut-off and constant-amplitude limit, in the history's
     unit), so Miner's sum over them is exact. At the end the residue is counted against itself, which closes the
     loop as :func:`cycles` does (tested against it). The four-point method runs compiled
-    (:func:`vbi.kernels.rainflow.four_point`); closed ranges wait in a buffer of at most PENDING (or 1024 arrays)
-    before they are binned.
+    (:func:`vbi.kernels.rainflow.four_point`); closed ranges wait in a buffer of at most PENDING
+    (in at most PENDING_ARRAYS arrays) before they are binned.
     """
 
     POWERS = (0, 3, 5)
     PENDING = 1 << 16
+    PENDING_ARRAYS = 1024  # ... or in this many arrays (a quasi-static history closes a few cycles an event)
 
     def __init__(self, splits=()):
         self.splits = np.sort(np.asarray(splits, dtype=float))
@@ -106,7 +107,7 @@ class RainflowCounter:
         if len(ranges):
             self._pending.append(ranges)
             self._waiting += len(ranges)
-            if self._waiting >= self.PENDING or len(self._pending) >= 1024:  # many ranges, or many small arrays
+            if self._waiting >= self.PENDING or len(self._pending) >= self.PENDING_ARRAYS:
                 self._flush()
 
     def _flush(self) -> None:

@@ -91,8 +91,9 @@ def _banded_shapes(crossings, positions: np.ndarray, rates: np.ndarray) -> tuple
         value, rate = _per_case(shapes, positions[:, part]), _per_case(slopes, positions[:, part])
         rate *= rates[:, None, part] if rates.shape[1] > 1 else rates[:, None]  # (B, 1, 1) at constant speeds
         moving = np.any(value != 0, axis=1) | np.any(rate != 0, axis=1)  # (B, w, n)
-        first = np.where(moving.any(axis=2), np.argmax(moving, axis=2), 0)
-        last = np.where(moving.any(axis=2), n - np.argmax(moving[..., ::-1], axis=2), 0)  # one past the last
+        on_deck = moving.any(axis=2)
+        first = np.where(on_deck, np.argmax(moving, axis=2), 0)
+        last = np.where(on_deck, n - np.argmax(moving[..., ::-1], axis=2), 0)  # one past the last
         width = int(np.max(last - first))
         take = first[..., None] + np.arange(width)
         beyond = (take >= last[..., None])[:, None]  # (B, 1, w, width): past a band narrower than the widest

@@ -351,7 +351,8 @@ class StreamRun:
             raise ValueError("a stream is split before it is solved")
         ends = self.part_ends()
         self._crossing_and_weights()
-        shared = {name: self.__dict__.setdefault(name, {}) for name in CACHES}  # a copy leaves them out (pickles)
+        self.__dict__.setdefault("_models", {})
+        shared = {name: self.__dict__[name] for name in CACHES}  # a copy leaves them out, as a pickle does
         for first, last in zip([0, *ends[:-1]], ends, strict=True):
             part = copy.copy(self)
             part.__dict__.update(shared)  # the parts on threads share the crossing and the events' models
