@@ -5,6 +5,7 @@ from __future__ import annotations
 import collections
 import contextlib
 import ctypes
+import os
 from collections.abc import Iterator
 
 import numpy as np
@@ -88,6 +89,32 @@ def release_heap() -> None:
         ctypes.CDLL("libc.so.6").malloc_trim(0)
     except (OSError, AttributeError):  # not glibc: the memory is still reused, only not returned
         pass
+
+
+HELD_FREE = 24 * 2**20  # bytes a long run's resident memory may grow by between two hand-backs of its heap
+_after_release = [0]  # the process's resident bytes after its last hand-back (process-wide, as the heap is)
+
+
+def resident_bytes() -> int | None:
+    """This process's resident memory (bytes), or None where /proc is not there to say."""
+    try:
+        with open("/proc/self/statm") as statm:
+            return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError):
+        return None
+
+
+def bound_heap(held: int | None = None) -> bool:
+    """Hand the heap's free memory back once the process's resident memory has grown by more than ``held`` bytes
+    (HELD_FREE if None) since the last hand-back; True if it did. Called between a long run's events, what it
+    holds then grows by at most that, not with the stream's length. The check costs microseconds and a hand-back
+    a few ms, needed once in many events, where handing back after every event costs 60 % of a day's time."""
+    resident = resident_bytes()
+    if resident is None or resident <= _after_release[0] + (HELD_FREE if held is None else held):
+        return False
+    release_heap()
+    _after_release[0] = resident_bytes() or 0
+    return True
 
 
 def in_order(work, items, *, executor=None, cancelled=None, ahead: int = 64) -> Iterator:

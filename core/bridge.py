@@ -289,12 +289,13 @@ class ModalBridge:
         """
         at_point = self.shape(np.array([point]))[:, 0] / (self.modal_masses * self.frequencies**2)
         positions = np.asarray(positions, dtype=float)
-        if positions.size <= 1 << 16:
-            return np.einsum("n,nwk,wk->k", at_point, self.shape(positions), loads)  # shapes (modes, wheels, k)
-        total = np.zeros(positions.shape[1:])
-        for wheel in range(len(positions)):  # a wheel at a time: a long event's shapes would be large
-            total += (at_point @ self.shape(positions[wheel])) * loads[wheel]
-        return total
+        samples = positions.shape[-1]
+        block = max(1, STATIC_BLOCK // (len(at_point) * len(positions)))  # shapes are (modes, wheels, k)
+        if samples <= block:
+            return np.einsum("n,nwk,wk->k", at_point, self.shape(positions), loads)
+        # a block of samples at a time, each sample's sum as in one go: a long event's shapes would be large
+        return np.concatenate([np.einsum("n,nwk,wk->k", at_point, self.shape(positions[:, k:k + block]),
+                                         loads[:, k:k + block]) for k in range(0, samples, block)])  # fmt: skip
 
     def modal_filter(self, dt: float, n: int) -> FilterBank:
         """Filter from modal forces g_n (N/kg) to [q_n; q̇_n], i.e. to 2·modes outputs."""
@@ -493,6 +494,7 @@ def _continuous_modes(spans: np.ndarray, mass_per_length: float, modes: int):
 
 # Shape functions are small classes, not closures, so that a bridge (and a result holding it)
 # pickles: the dashboard's worker processes and Dask ship them between processes.
+STATIC_BLOCK = 1 << 18  # mode-shape values a static response holds at once (a complex rotation of them: 4 MB)
 SHARED_ROTATION = 1 << 20  # the largest rotation (values) a sine shape keeps for its slope: 16 MB
 
 

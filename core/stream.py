@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import display
-from .batch import in_chunks, in_order, one_heap
+from .batch import bound_heap, in_chunks, in_order, one_heap
 from .bridge import FREE_DECAY, FREE_PERIODS, free_response, modal_free, mode_poles
 from .crossing import Crossing
 from .damage import N_C, DetailCategory, in_mpa
@@ -328,6 +328,7 @@ class StreamRun:
                               **{f"daf_{label}": result.effect(label).daf() for label in self.asked}})  # fmt: skip
             if self.quiet[number]:  # the next event meets a bridge at rest; what is dropped is measured
                 self._drop(bridge, base.response_point, gap, result.static_deflection)
+            bound_heap()  # what the events freed is handed back now and then, so memory does not grow with the day
 
     def _drop(self, bridge, point: float, gap: float, static: float) -> None:
         if math.isfinite(gap):

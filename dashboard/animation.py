@@ -22,7 +22,7 @@ from bokeh.plotting import figure
 
 from vbi.frames import crossing_frames
 
-from .live import AXLE_COLORS, COLORS, FONTS, CasePlots, frame, wheel_owners
+from .live import AXLE_COLORS, COLORS, FONTS, CasePlots, frame, lean, wheel_owners
 
 FPS = 30
 BODY_GAP = 1.45  # a body's underside over the road at rest, in the drawing's vertical units (the deepest dip is 1)
@@ -250,6 +250,7 @@ class CrossingView:
                               line_color=COLORS["coupled"], line_width=3, level="overlay"))  # fmt: skip
         plot.scatter("x", "y", source=self.wheels, size=14 if large else 11, color="color", line_color="black",
                      level="overlay")  # fmt: skip
+        lean(plot)
         plot.title.text_font_size = fonts["title"]
         for axis in (*plot.xaxis, *plot.yaxis):  # the hidden y axis too: no text on the page below its size
             axis.axis_label_text_font_size, axis.major_label_text_font_size = fonts["axis"], fonts["ticks"]

@@ -17,7 +17,7 @@ from vbi.codes import eurocode_fatigue as _eurocode_fatigue
 from vbi.effects import EXTREMES, Effect
 from vbi.fatigue import SLOPES
 
-from .live import COLORS, FONTS, _figure, _legend, _style
+from .live import COLORS, FONTS, _figure, _legend, _style, lean
 from .summaries import wheel_name
 from .text import daf_text
 
@@ -212,6 +212,7 @@ class EffectPlots:
             self._built[name] = plot = getattr(self, f"_{name}")()
             plot.css_classes = [f"vbi-{name}"]
             _style(plot, FONTS[self.large])
+            lean(plot)
         return self._built[name]
 
     schematic = property(lambda self: self.figure("schematic"))

@@ -141,11 +141,16 @@ class Layout:
                                                      "sizing_mode": "stretch_width"},
                                      "effect_x": {"type": pn.widgets.FloatInput, "width": 260}},
                             sizing_mode="stretch_width")  # fmt: skip
-        shown = pn.Column(
-            pn.pane.Bokeh(self.effect_plots.schematic, sizing_mode="stretch_width"),
-            pn.pane.Bokeh(self.effect_plots.envelope, sizing_mode="stretch_width"),
-            self._effects_text, sizing_mode="stretch_width", visible=self.param.show_effects,
-        )  # fmt: skip
+        shown = pn.Column(self._effects_text, sizing_mode="stretch_width", visible=self.param.show_effects)
+
+        def drawn(*_):  # the figures are built when first switched on: most pages never show them
+            if self.show_effects and len(shown) == 1:
+                shown[:0] = [pn.pane.Bokeh(self.effect_plots.schematic, sizing_mode="stretch_width"),
+                             pn.pane.Bokeh(self.effect_plots.envelope, sizing_mode="stretch_width")]  # fmt: skip
+                self._redraw_effects()  # their titles and deck: the effects may have been drawn before they were
+
+        drawn()
+        self.param.watch(drawn, "show_effects")
         return pn.Card(controls, shown, title="Design effects: moment, shear, reactions, acceleration and DAFs",
                        collapsed=False, sizing_mode="stretch_width", css_classes=["vbi-effects-card"])  # fmt: skip
 

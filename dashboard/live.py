@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from bokeh.core.properties import value
 from bokeh.models import BoxAnnotation, ColumnDataSource, DataRange1d, HoverTool, Label, Legend, LegendItem, Span
+from bokeh.models.renderers import GlyphRenderer
 from bokeh.palettes import Category10
 from bokeh.plotting import figure
 
@@ -121,6 +122,15 @@ def _figure(title: str, y_label: str, height: int, large: bool = False, **option
     return plot
 
 
+def lean(plot) -> None:
+    """Leave out the copies of each glyph Bokeh makes for when something else is selected and for when it is muted:
+    these plots select nothing and their legends hide a curve, never mute it, so the copies are never drawn, and
+    each is a model more that every page builds and sends (the browser makes its own if ever needed)."""
+    for renderer in plot.renderers:
+        if isinstance(renderer, GlyphRenderer):
+            renderer.nonselection_glyph = renderer.muted_glyph = "auto"
+
+
 def _legend(plot, items: list[tuple[str, object]]) -> Legend:
     """A legend below the plot, on one line, where it covers no curve."""
     legend = Legend(items=[LegendItem(label=label, renderers=[renderer]) for label, renderer in items],
@@ -167,6 +177,7 @@ class CasePlots:
                 plot.add_layout(self.cursors[name])
                 self._add_ghost(name, plot)
             _style(plot, FONTS[self.large])
+            lean(plot)
             if self._data is not None:
                 self._label(name, self._data)
         return self._built[name]

@@ -112,7 +112,10 @@ def _gmres(problem, window, control, history, model, states, zero, marked, work,
     loads' departure and the response point's deflection of the iterate, and ``marked`` = (vehicle,
     bridge) its states at ``mark``. ``work`` is a pass's (see :func:`_pass`), ``krylov`` the basis and
     its bookkeeping (basis, hessenberg, work, step, combination, current, current_residual) and each
-    Krylov pass's outputs (departure, point, vehicle states, bridge states).
+    Krylov pass's outputs (a departure as a pass leaves it, then the passes' departures over the window, their
+    points, vehicle states, bridge states). The basis and the departures are sized for a window of the march;
+    a longer window (the whole crossing) gets arrays of its own, and only if its first pass leaves it
+    unconverged, so that a long event's memory is its windows', not its length's.
 
     The first pass, with the states, gives the residual of the affine problem; the others, from rest,
     apply its linear part (I + B V) to the Krylov vectors."""
@@ -122,10 +125,11 @@ def _gmres(problem, window, control, history, model, states, zero, marked, work,
     vehicle_marked, bridge_marked = marked
     image, departure, point = out
     basis, hessenberg, least, step, combination, current, current_residual = krylov[0]
-    made_departure, made_point, made_vehicle, made_bridge = krylov[1]
+    passed, made_departure, made_point, made_vehicle, made_bridge = krylov[1]
     fields = work[2]
     wheels = fields.shape[1]
-    size = wheels * (hi - lo)
+    m = hi - lo
+    size = wheels * m
     total = 2 * size
     _pass(solution[:total], window, model, states, marked, work, out)
     for k in range(total):
@@ -134,6 +138,9 @@ def _gmres(problem, window, control, history, model, states, zero, marked, work,
     history[0] = _measure(solution, residual, size, scales_of_measure)
     finished = history[0] < tol or count >= max_passes
     stalled = False
+    if not finished and basis.shape[1] < total:  # longer than the windows the arrays were sized for
+        basis = np.empty((basis.shape[0], total))
+        made_departure = np.empty((made_departure.shape[0], wheels, m))
     while not finished:
         beta = np.sqrt(np.dot(residual[:total], residual[:total]))
         for k in range(total):
@@ -143,7 +150,9 @@ def _gmres(problem, window, control, history, model, states, zero, marked, work,
         at_start = history[count - 1]
         for j in range(restart):
             _pass(basis[j, :total], window, model, zero, (made_vehicle[j], made_bridge[j]), work,
-                  (image, made_departure[j], made_point[j]))  # fmt: skip
+                  (image, passed, made_point[j]))  # fmt: skip
+            for w in range(wheels):  # kept over the window only
+                made_departure[j, w, :m] = passed[w, lo:hi]
             count += 1
             for i in range(j + 1):  # modified Gram–Schmidt
                 coefficient = np.dot(basis[i, :total], image[:total])
@@ -176,7 +185,7 @@ def _gmres(problem, window, control, history, model, states, zero, marked, work,
                 break
         for i in range(steps):  # the passes' outputs, combined as the iterate is
             for w in range(wheels):
-                _add(departure[w, lo:hi], step[i], made_departure[i, w, lo:hi])
+                _add(departure[w, lo:hi], step[i], made_departure[i, w, :m])
             _add(point[lo:hi], step[i], made_point[i, lo:hi])
             _add(vehicle_marked, step[i], made_vehicle[i])
             _add(bridge_marked, step[i], made_bridge[i])
@@ -220,15 +229,18 @@ def solve_gmres(uncoupled, weights, bridge_model, vehicle_model, control, window
     fixed, solution, residual, image = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     current, current_residual = np.empty(total), np.empty(total)
     departure, at_point = np.empty((wheels, n)), np.empty(n)
-    basis = np.empty((restart + 1, total))
+    widest = np.max(windows) if cases > 0 else 0  # a window of the march spans at most 1.5 windows and the overlap
+    span = min(n, widest + widest // 2 + WINDOW_OVERLAP) if widest > 0 else n
+    basis = np.empty((restart + 1, 2 * wheels * span))
     hessenberg, least = np.zeros((restart + 1, restart)), np.zeros((restart + 1, restart + 1))
     step, combination = np.zeros(restart), np.zeros(restart + 1)
-    made_departure, made_point = np.empty((restart, wheels, n)), np.empty((restart, n))
+    passed, made_departure = np.empty((wheels, n)), np.empty((restart, wheels, span))
+    made_point = np.empty((restart, n))
     made_vehicle = np.empty((restart, poles), dtype=np.complex128)
     made_bridge = np.empty((restart, modes), dtype=np.complex128)
     vehicle_zero, bridge_zero = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
     krylov = ((basis, hessenberg, least, step, combination, current, current_residual),
-              (made_departure, made_point, made_vehicle, made_bridge))  # fmt: skip
+              (passed, made_departure, made_point, made_vehicle, made_bridge))  # fmt: skip
     work = (per_mode, per_pole, fields)
     vehicle_states, bridge_states = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)
     vehicle_marked, bridge_marked = np.zeros(poles, dtype=np.complex128), np.zeros(modes, dtype=np.complex128)

@@ -56,3 +56,25 @@ def test_a_stream_on_vibrating_bridges_is_counted_alike(monkeypatch):
     np.testing.assert_allclose(banded_sigma, whole_sigma, rtol=1e-12)
     for banded, whole in zip(banded_cycles, whole_cycles, strict=True):
         np.testing.assert_allclose(banded[:5], whole[:5], rtol=1e-9)  # the largest cycles
+
+
+def test_a_marched_crossing_holds_its_windows_krylov_vectors_not_the_crossings():
+    """GMRES keeps 40 Krylov vectors and each one's loads: over the whole of a long crossing (about 120 numbers a
+    wheel and sample) they made the peak of a long event. A march keeps them over a window; the whole crossing
+    gets its own only when the march's answer needs more than its first pass (tracemalloc sees the compiled
+    kernels' arrays)."""
+    import tracemalloc
+
+    from vbi.simulate import solve_crossings
+
+    crossing = vbi.Case(vehicle="five-axle", alpha=0.03).crossing()
+    solve_crossings([crossing])  # compiled and memoised before measuring
+    tracemalloc.start()
+    try:
+        result = solve_crossings([crossing]).results()[0]
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert result.route == "march" and result.windows > 10
+    wheel_samples = result.load_coupled.shape[0] * len(result.t)
+    assert peak < 100 * 8 * wheel_samples  # 175 numbers a wheel and sample with whole-crossing vectors

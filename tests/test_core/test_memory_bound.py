@@ -83,3 +83,25 @@ def test_a_sweeps_batch_of_heavy_cases_fits_the_budget():
     assert done.returncode == 0, done.stderr[-2000:]
     measured = json.loads(done.stdout)
     assert measured["complete"] and measured["grown"] < MEMORY_BUDGET
+
+
+HEAP = """
+import numpy as np
+from vbi.batch import bound_heap, resident_bytes
+bound_heap(held=0)  # the mark: the resident size after a hand-back
+blocks = [np.ones(8_000) for _ in range(4_000)]  # 64 kB each: from the heap, not mapped on their own
+kept = blocks[::50]  # what a long run still holds, scattered through what it freed
+del blocks
+before = resident_bytes()
+print(before, bound_heap(), resident_bytes(), bound_heap(), len(kept))
+"""
+
+
+def test_the_heap_is_handed_back_once_the_resident_size_grows_past_the_bound():
+    """A long run's events free what glibc keeps (about 250 MB a process by 50 000 lorries, before the bound):
+    once the process has grown by more than the bound since the last hand-back, the free pages go back to the
+    system; right after, nothing is done (the heap's free bytes stay counted as free: they cannot be the test)."""
+    done = subprocess.run([sys.executable, "-c", HEAP], capture_output=True, text=True, check=True, cwd=ROOT)
+    before, handed, after, again, _ = done.stdout.split()
+    assert handed == "True" and again == "False"
+    assert int(before) - int(after) > 200 * 2**20  # nearly all of the 250 MB freed

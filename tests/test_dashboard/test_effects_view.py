@@ -7,7 +7,7 @@ from panel.io.location import Location
 
 from vbi import Case, ModalBridge, simulate
 from vbi.dashboard import tasks
-from vbi.dashboard.effects_view import UNITS
+from vbi.dashboard.effects_view import TITLES, UNITS
 from vbi.dashboard.explorer import Explorer
 from vbi.modes_file import table_from_bridge
 from vbi.replay import deck_effects
@@ -28,6 +28,17 @@ def test_effects_are_computed_only_when_asked_for(app):
     assert f"moment {expected.daf('moment', middle):.3f}" in app._daf_brief.object
     app.show_effects = False
     assert app._daf_brief.object == ""
+
+
+def test_the_effect_figures_are_built_when_first_switched_on_and_drawn_whole(app):
+    app.__panel__()  # the page, as a session builds it
+    assert app.effect_plots._built == {}  # a page that never shows them does not build or send them
+    app.effect_kind = "shear"
+    app.show_effects = True
+    assert set(app.effect_plots._built) == {"schematic", "envelope"}
+    assert app.effect_plots.envelope.title.text == f"{TITLES['shear']} along the deck (kN)"
+    np.testing.assert_allclose(app.effect_plots.sources["envelope"].data["coupled_max"],
+                               UNITS["shear"][0] * app.deck.highest["shear"]["coupled"])  # fmt: skip
 
 
 def test_the_section_and_the_effect_follow_the_inputs_and_the_case(app):
