@@ -76,10 +76,13 @@ def main() -> None:
             moves = round(60 * args.minutes / EVERY)
             peak = [idle]
             watching = threading.Event()
+            cpu_before, own_before = server.tree_cpu_seconds(), time.process_time()
+            cpu_last: dict[int, float] = {}  # each process's CPU time when last seen (workers stop at the end)
 
             def watch():
                 while not watching.wait(1.0):
                     peak[0] = max(peak[0], server.tree_megabytes())
+                    cpu_last.update(server.tree_cpu_seconds())
 
             watcher = threading.Thread(target=watch, daemon=True)
             watcher.start()
@@ -87,6 +90,9 @@ def main() -> None:
                 runs = list(pool.map(lambda i: student(server, i, moves, ARRIVAL * i),
                                      range(args.students)))  # fmt: skip
             watching.set()
+            cpu_last.update(server.tree_cpu_seconds())
+            served_cpu = sum(cpu_last.values()) - sum(cpu_before.values())
+            client_cpu = time.process_time() - own_before
             latencies = [latency for _, run in runs for latency in run]
             openings = [opened for opened, _ in runs]
             print(f"{args.students} pages opened, one a second: each in median "
@@ -96,6 +102,8 @@ def main() -> None:
                   f"{1000 * np.percentile(latencies, 95):.0f} ms, max {1000 * max(latencies):.0f} ms "
                   f"(targets: median ≤ 500 ms, p95 ≤ 1 000 ms)")  # fmt: skip
             print(f"   resident memory at its highest {peak[0]:.0f} MB")
+            print(f"   CPU time: the server's processes and workers {served_cpu:.0f} s, the {args.students} client "
+                  f"sessions (this process) {client_cpu:.0f} s")  # fmt: skip
             time.sleep(60)
             after = server.tree_megabytes()
             for pid, megabytes in server.tree_breakdown():

@@ -69,7 +69,9 @@ def _under_wheels(shapes, shape_rates, start, q, q_rate) -> tuple[np.ndarray, np
     return under, under_rate
 
 
-BANDED = 1 << 16  # wheel-samples beyond which each wheel's shapes are kept over its own band of samples only
+BANDED = 1 << 14  # wheel-samples beyond which each wheel's shapes are kept over its own band only: a day's events
+# of two lorries or more, and its slow five-axle lorries. Below it the whole grid's sample-by-sample loop is faster: at
+# 1 << 12 a day of FLM4 takes half as long again; at 1 << 16 it takes 3 % less time and peaks 8 MB higher.
 
 
 def _banded_shapes(crossings, positions: np.ndarray, rates: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -88,10 +88,22 @@ class Server:
                 children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
             except OSError:  # gone meanwhile
                 continue
-            found.append((pid, next(int(line.split()[1]) for line in status.splitlines()
-                                    if line.startswith("VmRSS:")) / 1024))  # fmt: skip
+            resident = [int(line.split()[1]) for line in status.splitlines() if line.startswith("VmRSS:")]
+            if resident:  # a process exiting (a zombie) has none
+                found.append((pid, resident[0] / 1024))
             pids += [int(child) for child in children]
         return found
+
+    def tree_cpu_seconds(self) -> dict[int, float]:
+        """The CPU time (user and system, s) each process of the server's tree has used so far, by PID."""
+        ticks, used = os.sysconf("SC_CLK_TCK"), {}
+        for pid, _ in self.tree_breakdown():
+            try:
+                fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            used[pid] = (int(fields[11]) + int(fields[12])) / ticks  # utime, stime: fields 14 and 15 of stat
+        return used
 
     def workers(self) -> list[int]:
         """PIDs of the server's worker processes (not multiprocessing's resource tracker, which stays)."""
