@@ -1,12 +1,13 @@
 """A lecture hall: 60 students on `vbi serve --num-procs 2`, each moving a slider every 10 s, and the server's
 memory a minute after they leave.
 
-Run:  python benchmarks/bench_lecture_hall.py [--students 60] [--processes 2] [--minutes 1]
+Run:  python benchmarks/bench_lecture_hall.py [--students 60] [--processes 2] [--minutes 1] [--clients 2]
 
-Each student is a session of Bokeh's Python client (tests/test_load/served.py), a thread in this process, not a
-browser: a browser costs a core of its own, and the server's repaint is what is measured (the time from a slider's
-new value to the σ_ε gauge's). They arrive one a second (60 pages in 20 s time out on 2 cores: Tornado's client
-gives up on a page after 20 s), each then moves the speed parameter α to a value of its own
+Each student is a session of Bokeh's Python client (tests/test_load/served.py), a thread of one of ``--clients``
+client processes, not a browser: a browser costs a core of its own, and the server's repaint is what is measured
+(the time from a slider's new value to the σ_ε gauge's); in one client process, every session's messages would
+wait for that process's one Python lock. They arrive one a second (60 pages in 20 s time out on 2 cores:
+Tornado's client gives up on a page after 20 s), each then moves the speed parameter α to a value of its own
 every 10 s (its first move at a random instant of its first 10 s). The memory is the resident size of the whole
 process tree: the server's processes and their worker processes. Everything shares this machine's cores.
 """
@@ -14,13 +15,15 @@ process tree: the server's processes and their worker processes. Everything shar
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import random
+import resource
 import statistics
 import sys
 import tempfile
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -34,12 +37,12 @@ EVERY = 10.0  # s between one student's moves
 ARRIVAL = 1.0  # s between two students' arrivals
 
 
-def student(server: Server, index: int, moves: int, arrive: float) -> tuple[float, list[float]]:
-    """Arrive after ``arrive`` s, open the page, and move α every EVERY s, ``moves`` times: the seconds the page
-    took to open, and the repaints (s)."""
-    time.sleep(arrive)
+def student(url: str, index: int, moves: int, arrive: float) -> tuple[float, list[float]]:
+    """Arrive at ``arrive`` (time.time()), open the page, and move α every EVERY s, ``moves`` times: the seconds
+    the page took to open, and the repaints (s)."""
+    time.sleep(max(0.0, arrive - time.time()))
     opened = time.monotonic()
-    session = Session(server.url)
+    session = Session(url)
     opened = time.monotonic() - opened
     phase = random.Random(index).uniform(0, EVERY)
     latencies, move = [], 0
@@ -56,11 +59,19 @@ def student(server: Server, index: int, moves: int, arrive: float) -> tuple[floa
     return opened, latencies
 
 
+def students(url: str, indices: list[int], moves: int, start: float) -> list[tuple[float, list[float]]]:
+    """The students ``indices``, each on a thread of this process: a client process's share of the hall."""
+    with ThreadPoolExecutor(len(indices)) as pool:
+        return list(pool.map(lambda i: student(url, i, moves, start + ARRIVAL * i), indices))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--students", type=int, default=60)
     parser.add_argument("--processes", type=int, default=2)
     parser.add_argument("--minutes", type=float, default=1.0)
+    parser.add_argument("--clients", type=int, default=2,
+                        help="client processes the students are shared among (one's Python lock would queue them all)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         server = Server(Path(folder) / "server.log", processes=args.processes)
@@ -76,7 +87,7 @@ def main() -> None:
             moves = round(60 * args.minutes / EVERY)
             peak = [idle]
             watching = threading.Event()
-            cpu_before, own_before = server.tree_cpu_seconds(), time.process_time()
+            cpu_before = server.tree_cpu_seconds()
             cpu_last: dict[int, float] = {}  # each process's CPU time when last seen (workers stop at the end)
 
             def watch():
@@ -86,13 +97,18 @@ def main() -> None:
 
             watcher = threading.Thread(target=watch, daemon=True)
             watcher.start()
-            with ThreadPoolExecutor(args.students) as pool:
-                runs = list(pool.map(lambda i: student(server, i, moves, ARRIVAL * i),
-                                     range(args.students)))  # fmt: skip
+            shares = [list(range(k, args.students, args.clients)) for k in range(args.clients)]  # arrivals interleaved
+            start = time.time() + 2.0  # every client process's clock: the first arrival
+            with ProcessPoolExecutor(args.clients, mp_context=multiprocessing.get_context("spawn")) as clients:
+                done = [clients.submit(students, server.url, share, moves, start) for share in shares]
+                runs = [None] * args.students
+                for share, future in zip(shares, done, strict=True):
+                    for index, run in zip(share, future.result(), strict=True):
+                        runs[index] = run
+                client_cpu = sum(resource.getrusage(resource.RUSAGE_CHILDREN)[:2])
             watching.set()
             cpu_last.update(server.tree_cpu_seconds())
             served_cpu = sum(cpu_last.values()) - sum(cpu_before.values())
-            client_cpu = time.process_time() - own_before
             latencies = [latency for _, run in runs for latency in run]
             openings = [opened for opened, _ in runs]
             print(f"{args.students} pages opened, one a second: each in median "
@@ -103,7 +119,7 @@ def main() -> None:
                   f"(targets: median ≤ 500 ms, p95 ≤ 1 000 ms)")  # fmt: skip
             print(f"   resident memory at its highest {peak[0]:.0f} MB")
             print(f"   CPU time: the server's processes and workers {served_cpu:.0f} s, the {args.students} client "
-                  f"sessions (this process) {client_cpu:.0f} s")  # fmt: skip
+                  f"sessions ({args.clients} processes) {client_cpu:.0f} s")  # fmt: skip
             time.sleep(60)
             after = server.tree_megabytes()
             for pid, megabytes in server.tree_breakdown():

@@ -71,7 +71,7 @@ class CaseSlider(pn.viewable.Viewer):
             parts.append(pn.pane.HTML(f'<span class="vbi-hint">{hint}</span>', margin=(0, 10, 6, 10),
                                       stylesheets=[HINT_CSS]))  # fmt: skip
         self._layout = pn.Column(*parts, sizing_mode="stretch_width", css_classes=["vbi-compact"] * compact)
-        self._updating = False
+        self._updating = self._from_handle = False
         self._slider.param.watch(self._dragged, "value")
         self._slider.param.watch(self._released, "value_throttled")
         self._entry.param.watch(self._typed, "value")
@@ -80,17 +80,21 @@ class CaseSlider(pn.viewable.Viewer):
     def _round(self, value: float) -> float:
         return round(float(value), self._digits)
 
-    def _apply(self, value: float) -> None:
+    def _apply(self, value: float, from_handle: bool = False) -> None:
         if self._updating:
             return
-        setattr(self._owner, self._name, value)
+        self._from_handle = from_handle
+        try:
+            setattr(self._owner, self._name, value)
+        finally:
+            self._from_handle = False
 
     def _dragged(self, event) -> None:
         if self._live():
-            self._apply(self._round(event.new))
+            self._apply(self._round(event.new), from_handle=True)
 
     def _released(self, event) -> None:
-        self._apply(self._round(event.new))
+        self._apply(self._round(event.new), from_handle=True)
 
     def _typed(self, event) -> None:
         if self._updating or event.new is None:
@@ -107,9 +111,11 @@ class CaseSlider(pn.viewable.Viewer):
         value = getattr(self._owner, self._name)
         self._updating = True
         try:
-            # a handle already there (0.1 + 0.005 in the browser is 0.105 to the step) is left alone: sent back,
-            # the rounded value would overwrite a key press the browser made meanwhile
-            if self._round(self._slider.value) != value:
+            # A value from the handle itself is never sent back to it: Panel hands the browser's changes over in
+            # batches, where a key press's release can come with the next press's position, so the case may take a
+            # stale value for a moment, and the handle, sent it, would jump back a step under the user's keys (its
+            # own release follows). Nor is a handle already there (0.1 + 0.005 in the browser is 0.105 to the step).
+            if not self._from_handle and self._round(self._slider.value) != value:
                 self._slider.value = min(max(value, self._low), self._high)
             self._entry.value = value
         finally:

@@ -63,6 +63,18 @@ def test_a_drag_follows_the_handle_when_solves_are_quick_and_waits_for_the_relea
     assert app.alpha == 0.14
 
 
+def test_a_release_that_comes_with_the_next_key_press_leaves_the_handle_where_the_browser_has_it(app):
+    """Panel hands a burst of the browser's changes over as one batch, where a key press's release can come with the
+    next press's position (seen in Chromium on a loaded server: four presses ended one or two steps short). The
+    stale release may move the case for a moment, but never the handle: sent back, it would undo a press."""
+    slider = sliders(app)["alpha"]
+    with param.edit_constant(slider._slider):
+        slider._slider.param.update(value=0.115, value_throttled=0.11)  # the third press at, the second let go
+    assert slider._slider.value == 0.115  # the handle stays where the browser has it
+    release(slider, 0.115)  # the third press's own release
+    assert app.alpha == 0.115 and app.result.case == Case(alpha=0.115)
+
+
 def test_slider_values_travel_rounded_to_their_step(app):
     slider = sliders(app)["alpha"]
     release(slider, 0.1 + 0.005)  # 0.10500000000000001
