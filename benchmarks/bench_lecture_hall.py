@@ -51,7 +51,10 @@ def student(url: str, index: int, moves: int, arrive: float) -> tuple[float, lis
         while move < moves:
             time.sleep(max(0.0, next_move - time.monotonic()))
             alpha = round(0.05 + 0.0037 * index + 0.0011 * move, 4)  # no two students, no two moves alike
-            latencies.append(session.set("Speed parameter", alpha))
+            try:
+                latencies.append(session.set("Speed parameter", alpha))
+            except TimeoutError:  # counted, as the longest wait there is, rather than ending the hall
+                latencies.append(float("inf"))
             move += 1
             next_move += EVERY
     finally:
@@ -105,18 +108,19 @@ def main() -> None:
                 for share, future in zip(shares, done, strict=True):
                     for index, run in zip(share, future.result(), strict=True):
                         runs[index] = run
-                client_cpu = sum(resource.getrusage(resource.RUSAGE_CHILDREN)[:2])
+            client_cpu = sum(resource.getrusage(resource.RUSAGE_CHILDREN)[:2])  # the client processes, joined
             watching.set()
             cpu_last.update(server.tree_cpu_seconds())
             served_cpu = sum(cpu_last.values()) - sum(cpu_before.values())
             latencies = [latency for _, run in runs for latency in run]
+            lost = sum(1 for latency in latencies if latency == float("inf"))
             openings = [opened for opened, _ in runs]
             print(f"{args.students} pages opened, one a second: each in median "
                   f"{statistics.median(openings):.1f} s, the slowest {max(openings):.1f} s")  # fmt: skip
             print(f"{args.students} students, a move each every {EVERY:g} s for {args.minutes:g} min once their page "
                   f"was open: {len(latencies)} repaints, median {1000 * statistics.median(latencies):.0f} ms, p95 "
                   f"{1000 * np.percentile(latencies, 95):.0f} ms, max {1000 * max(latencies):.0f} ms "
-                  f"(targets: median ≤ 500 ms, p95 ≤ 1 000 ms)")  # fmt: skip
+                  f"(targets: median ≤ 500 ms, p95 ≤ 1 000 ms); {lost} not redrawn within 60 s")  # fmt: skip
             print(f"   resident memory at its highest {peak[0]:.0f} MB")
             print(f"   CPU time: the server's processes and workers {served_cpu:.0f} s, the {args.students} client "
                   f"sessions ({args.clients} processes) {client_cpu:.0f} s")  # fmt: skip
