@@ -91,7 +91,7 @@ def main() -> None:
             peak = [idle]
             watching = threading.Event()
             cpu_before = server.tree_cpu_seconds()
-            cpu_last: dict[int, float] = {}  # each process's CPU time when last seen (workers stop at the end)
+            cpu_last = dict(cpu_before)  # each process's CPU time when last seen (workers stop at the end)
 
             def watch():
                 while not watching.wait(1.0):
@@ -111,7 +111,7 @@ def main() -> None:
             client_cpu = sum(resource.getrusage(resource.RUSAGE_CHILDREN)[:2])  # the client processes, joined
             watching.set()
             cpu_last.update(server.tree_cpu_seconds())
-            served_cpu = sum(cpu_last.values()) - sum(cpu_before.values())
+            served_cpu = sum(seconds - cpu_before.get(pid, 0.0) for pid, seconds in cpu_last.items())
             latencies = [latency for _, run in runs for latency in run]
             lost = sum(1 for latency in latencies if latency == float("inf"))
             openings = [opened for opened, _ in runs]

@@ -68,36 +68,38 @@ class Server:
 
     def rss_megabytes(self) -> float:
         """The server process's resident memory (MB), workers not included."""
-        for line in Path(f"/proc/{self.process.pid}/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
-        raise RuntimeError("no VmRSS")
+        megabytes = _resident_megabytes(self.process.pid)
+        if megabytes is None:
+            raise RuntimeError("no VmRSS")
+        return megabytes
 
     def tree_megabytes(self) -> float:
         """The resident memory (MB) of the server and every process under it (its server processes, their
         workers)."""
         return sum(megabytes for _, megabytes in self.tree_breakdown())
 
-    def tree_breakdown(self) -> list[tuple[int, float]]:
-        """Each process of the server's tree (the server, its server processes, their workers): (PID, MB)."""
+    def tree_pids(self) -> list[int]:
+        """The server's process and every process under it (its server processes, their workers), still there."""
         pids, found = [self.process.pid], []
         while pids:
             pid = pids.pop()
             try:
-                status = Path(f"/proc/{pid}/status").read_text()
                 children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
             except OSError:  # gone meanwhile
                 continue
-            resident = [int(line.split()[1]) for line in status.splitlines() if line.startswith("VmRSS:")]
-            if resident:  # a process exiting (a zombie) has none
-                found.append((pid, resident[0] / 1024))
+            found.append(pid)
             pids += [int(child) for child in children]
         return found
+
+    def tree_breakdown(self) -> list[tuple[int, float]]:
+        """Each process of the server's tree (the server, its server processes, their workers): (PID, MB)."""
+        resident = ((pid, _resident_megabytes(pid)) for pid in self.tree_pids())
+        return [(pid, megabytes) for pid, megabytes in resident if megabytes is not None]
 
     def tree_cpu_seconds(self) -> dict[int, float]:
         """The CPU time (user and system, s) each process of the server's tree has used so far, by PID."""
         ticks, used = os.sysconf("SC_CLK_TCK"), {}
-        for pid, _ in self.tree_breakdown():
+        for pid in self.tree_pids():
             try:
                 fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
             except OSError:
@@ -138,6 +140,15 @@ class Server:
             except subprocess.TimeoutExpired:
                 continue
         self._log.close()
+
+
+def _resident_megabytes(pid: int) -> float | None:
+    """A process's resident memory (MB); None once it is gone, or exiting (a zombie has no VmRSS)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return None
+    return next((int(line.split()[1]) / 1024 for line in status.splitlines() if line.startswith("VmRSS:")), None)
 
 
 def _group_alive(group: int) -> bool:
