@@ -82,15 +82,6 @@ def one_heap() -> None:
         pass
 
 
-def release_heap() -> None:
-    """Hand the heap's free memory back to the system: glibc keeps what a solve's arrays freed, and a long run
-    (a day of traffic, a served lecture) would otherwise hold its highest use for good. A no-op off glibc."""
-    try:
-        ctypes.CDLL("libc.so.6").malloc_trim(0)
-    except (OSError, AttributeError):  # not glibc: the memory is still reused, only not returned
-        pass
-
-
 HELD_FREE = 24 * 2**20  # bytes a long run's resident memory may grow by between two hand-backs of its heap
 _after_release = [0]  # the process's resident bytes after its last hand-back (process-wide, as the heap is)
 
@@ -104,6 +95,17 @@ def resident_bytes() -> int | None:
         return None
 
 
+def release_heap() -> None:
+    """Hand the heap's free memory back to the system: glibc keeps what a solve's arrays freed, and a long run
+    (a day of traffic, a served lecture) would otherwise hold its highest use for good. A no-op off glibc. The
+    resident size after it is the mark :func:`bound_heap` measures growth from."""
+    try:
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):  # not glibc: the memory is still reused, only not returned
+        pass
+    _after_release[0] = resident_bytes() or 0
+
+
 def bound_heap(held: int | None = None) -> bool:
     """Hand the heap's free memory back once the process's resident memory has grown by more than ``held`` bytes
     (HELD_FREE if None) since the last hand-back; True if it did. Called between a long run's events, what it
@@ -113,7 +115,6 @@ def bound_heap(held: int | None = None) -> bool:
     if resident is None or resident <= _after_release[0] + (HELD_FREE if held is None else held):
         return False
     release_heap()
-    _after_release[0] = resident_bytes() or 0
     return True
 
 
