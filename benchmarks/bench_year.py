@@ -23,7 +23,7 @@ import vbi
 from vbi.damage import DetailCategory
 from vbi.dashboard.cluster import study_client
 from vbi.lorries import StreamSource
-from vbi.stream import run_days, run_stream
+from vbi.stream import one_day, run_days
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import fig4_seconds  # noqa: E402
@@ -57,8 +57,7 @@ def main() -> None:
           f"D {sum(days):.6g} (relative difference {abs(total - sum(days)) / total:.1e})", flush=True)
     picked = sorted({0, args.days - 1})[: max(args.check, 0)]  # the first day and the last
     for day in picked:
-        here = run_stream(case, StreamSource("flm4", mix="long-distance", count=args.lorries, flow_per_hour=208.0,
-                                             seed=day).vehicles(".", case.gravity), **INPUTS)  # fmt: skip
+        here = one_day(case, source, day, INPUTS)  # as a worker solves its day, here
         mine = here.fatigue[1].damage()
         print(f"day {day + 1} solved here: D = {mine:.9g}, on the cluster {days[day]:.9g} (relative difference "
               f"{abs(mine - days[day]) / mine:.1e})", flush=True)
